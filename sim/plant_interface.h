@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "sim/scene.h"
 #include "sim/signals.h"
 
 namespace hils::sim {
@@ -32,6 +33,10 @@ class PlantInterface {
   virtual double initial_lowering_speed_mps() const = 0;
   /// Count of numeric faults seen (plant keeps running, status bit set).
   virtual long warnings() const = 0;
+  /// Fixed geometry for a 3-D view; nullptr when the plant has none (test doubles).
+  virtual const SceneInfo* scene_info() const { return nullptr; }
+  /// Poses of the current step; false when the plant has no scene.
+  virtual bool SampleScene(SceneFrame* /*out*/) const { return false; }
 };
 
 }  // namespace hils::sim
