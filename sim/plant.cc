@@ -1,5 +1,6 @@
 #include "sim/plant.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -52,6 +53,7 @@ struct Plant::Impl {
   double max_residual = 0.0;
   bool numeric_fault = false;
   SignalFrame truth{}, measured{};
+  SceneInfo scene;
 
   explicit Impl(const Scenario& s);
   void StartInterval();
@@ -97,6 +99,19 @@ Plant::Impl::Impl(const Scenario& s) : sc(s) {
   last_cmd.target_depth_m = sc.operation.target_depth_m;
   sensor_state = InitSensors(sc.sensors, dt);
   UpdateSignals();
+
+  scene.hull_length_m = sc.vessel.osv.length_m;
+  scene.hull_beam_m = sc.vessel.osv.beam_m;
+  scene.hull_depth_m = sc.vessel.osv.depth_m;
+  scene.hull_draft_m = sc.vessel.osv.draft_m;
+  scene.crane_slew_rad = sc.crane.slew_rad;
+  scene.lower_arm_rad = sc.crane.lower.elevation_rad;
+  scene.upper_arm_rad = sc.crane.upper.elevation_rad;
+  scene.pedestal_radius_m = sc.crane.pedestal_radius_m;
+  scene.manifold_length_m = sc.manifold.length_m;
+  scene.manifold_width_m = sc.manifold.width_m;
+  scene.manifold_height_m = sc.manifold.height_m;
+  scene.sea = sea;
 }
 
 void Plant::Impl::StartInterval() {
@@ -308,6 +323,35 @@ SignalFrame Plant::Sample() const { return impl_->measured; }
 double Plant::initial_target_depth_m() const { return impl_->sc.operation.target_depth_m; }
 double Plant::initial_lowering_speed_mps() const { return impl_->sc.operation.lowering_speed_mps; }
 long Plant::warnings() const { return impl_->warnings; }
+const SceneInfo* Plant::scene_info() const { return &impl_->scene; }
+
+bool Plant::SampleScene(SceneFrame* out) const {
+  const Impl& m = *impl_;
+  // The multibody pose inside the current DEL interval, interpolated like the tip the rope sees.
+  const double alpha =
+      (m.sub == 0 && m.step_count > 0) ? 1.0 : static_cast<double>(m.sub) / m.crane_ratio;
+  const Eigen::VectorXd q = m.crane_state.mb.q + alpha * (m.crane_next.mb.q - m.crane_state.mb.q);
+  const crane::CraneModel& c = m.crane;
+  const Eigen::Matrix3d R = multibody::BodyRotation(q, c.barge_body);
+  const Vector3d o = multibody::PointPosition(q, c.barge_body, Vector3d::Zero());
+  out->t_s = At(m.truth, Signal::kSimTime);
+  // Z-Y-X (yaw, pitch, roll) angles of the hull's rotation matrix.
+  out->vessel_pose = {o.x(),
+                      o.y(),
+                      o.z(),
+                      std::atan2(R(2, 1), R(2, 2)),
+                      std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
+                      std::atan2(R(1, 0), R(0, 0))};
+  const Vector3d points[5] = {
+      multibody::PointPosition(q, c.pedestal_body, Vector3d::Zero()),
+      multibody::PointPosition(q, c.pedestal_body, Vector3d(0, 0, c.crane.pedestal_height_m)),
+      multibody::PointPosition(q, c.lower_body, Vector3d::Zero()),
+      multibody::PointPosition(q, c.upper_body, Vector3d::Zero()),
+      multibody::PointPosition(q, c.upper_body, c.p_tip_upper)};
+  for (int i = 0; i < 5; ++i) out->crane_points[i] = {points[i].x(), points[i].y(), points[i].z()};
+  out->manifold = {m.load.p_WM.x(), m.load.p_WM.y(), m.load.p_WM.z()};
+  return true;
+}
 const SignalFrame& Plant::truth() const { return impl_->truth; }
 double Plant::max_constraint_residual() const { return impl_->max_residual; }
 

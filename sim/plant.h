@@ -40,6 +40,8 @@ class Plant final : public PlantInterface {
   double initial_target_depth_m() const override;
   double initial_lowering_speed_mps() const override;
   long warnings() const override;
+  const SceneInfo* scene_info() const override;
+  bool SampleScene(SceneFrame* out) const override;
 
   /// True (noise-free) signals.
   const SignalFrame& truth() const;
