@@ -24,6 +24,8 @@ pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus)
 
 # Absolute source root, so tests and tools find config/ and ../shared.
 add_compile_definitions(HILS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# Where web/ (hils_web) bundles the live web view that `hils gateway --http` serves.
+add_compile_definitions(HILS_WEB_ROOT="${CMAKE_BINARY_DIR}/web")
 
 include(cmake/HilsTest.cmake)
 
@@ -32,6 +34,7 @@ add_subdirectory(sim)
 add_subdirectory(gateway)
 add_subdirectory(plc_emulator)
 add_subdirectory(apps)
+add_subdirectory(web web-cmake)  # binary dir != build/web, which vite empties
 
 option(HILS_BUILD_TESTS "Build tests" ON)
 if(HILS_BUILD_TESTS)

@@ -1,0 +1,59 @@
+# Live web view front end (issue 5, docs/web_view.md): web/ sources bundled by vite into
+# ${CMAKE_BINARY_DIR}/web (= HILS_WEB_ROOT), which `hils gateway --http` serves. Needs node and
+# npm (packages from the npm registry, pinned by package-lock.json); without them the view is
+# skipped with a warning and the gateway serves its fallback page.
+#
+# This directory's CMake binary dir must not be ${CMAKE_BINARY_DIR}/web (vite empties that), so
+# the top level adds it as add_subdirectory(web web-cmake).
+option(HILS_BUILD_WEB "Bundle the live web view with npm/vite" ON)
+if(NOT HILS_BUILD_WEB)
+  return()
+endif()
+
+find_program(NPM npm)
+find_program(NPX npx)
+find_program(NODE node)
+if(NOT NPM OR NOT NPX OR NOT NODE)
+  message(WARNING "npm/node not found: the live web view is not built "
+                  "(hils gateway --http serves its fallback page)")
+  return()
+endif()
+execute_process(COMMAND ${NODE} --version OUTPUT_VARIABLE _node_version
+                OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _node_rc)
+string(REGEX REPLACE "^v" "" _node_version "${_node_version}")
+# vite 8 needs node 20.19+ (or 22.12+).
+if(NOT _node_rc EQUAL 0 OR _node_version VERSION_LESS 20.19)
+  message(WARNING "node ${_node_version} is older than 20.19: the live web view is not built")
+  return()
+endif()
+
+set(WEB_SRC ${CMAKE_CURRENT_SOURCE_DIR})
+set(WEB_OUT ${CMAKE_BINARY_DIR}/web)
+if(WEB_OUT STREQUAL CMAKE_CURRENT_BINARY_DIR)
+  message(FATAL_ERROR "web/: add it with a binary dir other than ${WEB_OUT} (vite empties it)")
+endif()
+
+# npm ci when node_modules is missing (npm writes node_modules/.package-lock.json) or the lock
+# file changed (stamp).
+set(NPM_STAMP ${CMAKE_CURRENT_BINARY_DIR}/npm_ci.stamp)
+add_custom_command(
+  OUTPUT ${NPM_STAMP} ${WEB_SRC}/node_modules/.package-lock.json
+  COMMAND ${NPM} ci --no-audit --no-fund
+  COMMAND ${CMAKE_COMMAND} -E touch ${NPM_STAMP}
+  DEPENDS ${WEB_SRC}/package.json ${WEB_SRC}/package-lock.json
+  WORKING_DIRECTORY ${WEB_SRC}
+  COMMENT "web: npm ci"
+  VERBATIM)
+
+file(GLOB_RECURSE WEB_SOURCES CONFIGURE_DEPENDS ${WEB_SRC}/src/* ${WEB_SRC}/public/*)
+set(VITE_STAMP ${CMAKE_CURRENT_BINARY_DIR}/vite_build.stamp)
+add_custom_command(
+  OUTPUT ${VITE_STAMP}
+  COMMAND ${NPX} --no-install vite build --outDir ${WEB_OUT} --emptyOutDir --logLevel warn
+  COMMAND ${CMAKE_COMMAND} -E touch ${VITE_STAMP}
+  DEPENDS ${NPM_STAMP} ${WEB_SOURCES} ${WEB_SRC}/index.html ${WEB_SRC}/vite.config.js
+          ${WEB_SRC}/package-lock.json
+  WORKING_DIRECTORY ${WEB_SRC}
+  COMMENT "web: vite build -> ${WEB_OUT}"
+  VERBATIM)
+add_custom_target(hils_web ALL DEPENDS ${VITE_STAMP})

@@ -1,0 +1,143 @@
+// Rolling 60 s charts (uPlot) over plant time t_s. Signals arrive in SI (state message
+// `signals`); conversion to edge units (kN, %, deg) happens here, for display only.
+import uPlot from 'uplot';
+import 'uplot/dist/uPlot.min.css';
+
+const WINDOW_S = 60;
+const RAD2DEG = 180 / Math.PI;
+
+const num = (v) => (typeof v === 'number' && Number.isFinite(v) ? v : null);
+
+/** Chart definitions: series read from one state message's signals. */
+const CHARTS = [
+  {
+    id: 'depth',
+    title: 'Manifold depth vs reference (m, positive down)',
+    series: [
+      { label: 'manifold depth', stroke: '#1f77b4', get: (s) => num(s.manifold_depth) },
+      { label: 'reference', stroke: '#2ca02c', dash: [6, 4], get: (s) => num(s.reference_depth) ?? num(s.target_depth) },
+    ],
+    yDir: -1,
+  },
+  {
+    id: 'valve',
+    title: 'Valve command (%)',
+    series: [{ label: 'valve cmd', stroke: '#d62728', get: (s) => (num(s.valve_cmd) == null ? null : s.valve_cmd * 100) }],
+  },
+  {
+    id: 'tension',
+    title: 'Rope tension (kN)',
+    series: [{ label: 'rope tension', stroke: '#9467bd', get: (s) => (num(s.rope_tension) == null ? null : s.rope_tension / 1000) }],
+  },
+  {
+    id: 'motion',
+    title: 'Vessel heave (m), roll / pitch (deg)',
+    series: [
+      { label: 'heave m', stroke: '#17becf', get: (s) => num(s.vessel_heave), scale: 'm' },
+      { label: 'roll deg', stroke: '#ff7f0e', get: (s) => (num(s.vessel_roll) == null ? null : s.vessel_roll * RAD2DEG), scale: 'deg' },
+      { label: 'pitch deg', stroke: '#8c564b', get: (s) => (num(s.vessel_pitch) == null ? null : s.vessel_pitch * RAD2DEG), scale: 'deg' },
+    ],
+    twoAxes: true,
+  },
+];
+
+export class Charts {
+  constructor(container) {
+    this.container = container;
+    this.t = [];
+    this.cols = CHARTS.map((c) => c.series.map(() => []));
+    this.plots = [];
+    this.dirty = false;
+    this.lastDraw = 0;
+    for (const def of CHARTS) {
+      const box = document.createElement('div');
+      box.className = 'chart';
+      box.dataset.chart = def.id;
+      container.appendChild(box);
+      const scales = { x: { time: false } };
+      const axes = [{ label: 'plant time (s)', size: 36 }];
+      if (def.twoAxes) {
+        scales.m = { auto: true };
+        scales.deg = { auto: true };
+        axes.push({ scale: 'm', label: 'm', size: 48 });
+        axes.push({ scale: 'deg', label: 'deg', side: 1, size: 48, grid: { show: false } });
+      } else {
+        scales.y = { auto: true, dir: def.yDir || 1 };
+        axes.push({ scale: 'y', size: 56 });
+      }
+      const opts = {
+        title: def.title,
+        width: 400,
+        height: 170,
+        scales,
+        axes,
+        legend: { live: true },
+        cursor: { drag: { x: false, y: false } },
+        series: [
+          { label: 't' },
+          ...def.series.map((s) => ({
+            label: s.label,
+            stroke: s.stroke,
+            width: 1.5,
+            dash: s.dash,
+            scale: def.twoAxes ? s.scale : 'y',
+            points: { show: false },
+            spanGaps: false,
+          })),
+        ],
+      };
+      const plot = new uPlot(opts, [[], ...def.series.map(() => [])], box);
+      this.plots.push({ def, plot, box });
+    }
+    this.resize();
+    this._ro = new ResizeObserver(() => this.resize());
+    this._ro.observe(container);
+  }
+
+  resize() {
+    for (const { plot, box } of this.plots) {
+      const w = Math.max(200, box.clientWidth);
+      plot.setSize({ width: w, height: 170 });
+    }
+  }
+
+  push(t, signals) {
+    if (!Number.isFinite(t)) return;
+    if (this.t.length && t < this.t[this.t.length - 1]) this.clear(); // plant restarted
+    this.t.push(t);
+    CHARTS.forEach((def, i) => def.series.forEach((s, j) => this.cols[i][j].push(s.get(signals || {}))));
+    let drop = 0;
+    while (drop < this.t.length && this.t[drop] < t - WINDOW_S) drop++;
+    if (drop > 0) {
+      this.t.splice(0, drop);
+      for (const c of this.cols) for (const col of c) col.splice(0, drop);
+    }
+    this.dirty = true;
+  }
+
+  clear() {
+    this.t = [];
+    this.cols = CHARTS.map((c) => c.series.map(() => []));
+    this.dirty = true;
+  }
+
+  /** Redraws at most every `minMs` (called from the animation loop). */
+  draw(minMs = 100) {
+    const now = performance.now();
+    if (!this.dirty || now - this.lastDraw < minMs) return;
+    this.lastDraw = now;
+    this.dirty = false;
+    const tEnd = this.t.length ? this.t[this.t.length - 1] : 0;
+    const tStart = Math.max(this.t.length ? this.t[0] : 0, tEnd - WINDOW_S);
+    this.plots.forEach(({ plot }, i) => {
+      plot.batch(() => {
+        plot.setData([this.t, ...this.cols[i]], false);
+        plot.setScale('x', { min: Math.min(tStart, tEnd - WINDOW_S), max: Math.max(tEnd, tStart + 1) });
+      });
+    });
+  }
+
+  get points() {
+    return this.t.length;
+  }
+}
