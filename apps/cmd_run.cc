@@ -48,26 +48,20 @@ int ModeValue(const std::string& mode) {
   return 0;
 }
 
-// The figures of summary.json that the table needs (flat numbers written by sim/results).
-struct Kpis {
-  double depth_peak_m = 0, depth_rms_m = 0, velocity_peak_mps = 0, velocity_rms_mps = 0;
-  bool lowering = false;
-  double evaluation_start_s = 0, duration_s = 0;
-};
-
 double JsonNumber(const std::string& text, const std::string& key) {
   const auto at = text.find("\"" + key + "\":");
   if (at == std::string::npos) return std::nan("");
   return std::strtod(text.c_str() + at + key.size() + 3, nullptr);
 }
 
-Kpis ReadKpis(const std::string& dir) {
+// The figures of summary.json that the table needs (flat numbers written by sim/results).
+sim::KpiFigures ReadKpis(const std::string& dir) {
   std::ifstream f(dir + "/summary.json");
   if (!f) throw std::runtime_error(dir + "/summary.json: not written");
   std::stringstream ss;
   ss << f.rdbuf();
   const std::string t = ss.str();
-  Kpis k;
+  sim::KpiFigures k;
   k.depth_peak_m = JsonNumber(t, "depth_error_peak_m");
   k.depth_rms_m = JsonNumber(t, "depth_error_rms_m");
   k.velocity_peak_mps = JsonNumber(t, "velocity_error_peak_mps");
@@ -80,7 +74,7 @@ Kpis ReadKpis(const std::string& dir) {
 
 struct CaseRun {
   std::string name, controller, mode, out_dir;
-  Kpis kpis;
+  sim::KpiFigures kpis;
   double wall_s = 0;
   plc::RuntimeReport plc;
   bool plc_ran = false;
@@ -173,38 +167,10 @@ CaseRun RunSoftplcCase(const sim::Scenario& sc, const RunArgs& a, const std::str
 }
 
 std::string Table(const CaseRun& run, const CaseRun* base) {
-  const sim::PaperKpi paper = sim::PaperFigures(run.name);
-  const auto opt = [](std::optional<double> v, int prec) {
-    return v ? fmt::format("{:.{}f}", *v, prec) : std::string("-");
-  };
-  const Kpis& k = run.kpis;
-  std::string out = fmt::format(
-      "{} (controller {}{}, evaluation t >= {:.0f} s of {:.0f} s)\n", run.name, run.controller,
-      run.controller == "softplc" ? ", mode " + run.mode : "", k.evaluation_start_s, k.duration_s);
-  out += fmt::format("  {:<36} {:>12} {:>10}\n", "KPI", "this run", "paper");
-  out += fmt::format("  {:<36} {:>12.4f} {:>10}\n", "depth error peak [m]", k.depth_peak_m,
-                     base ? "-" : opt(paper.uncontrolled_peak_m, 2));
-  out += fmt::format("  {:<36} {:>12.4f} {:>10}\n", "depth error RMS [m]", k.depth_rms_m, "-");
-  if (k.lowering) {
-    out += fmt::format("  {:<36} {:>12.4f} {:>10}\n", "lowering-velocity error peak [m/s]",
-                       k.velocity_peak_mps, "-");
-  }
-  if (base) {
-    const double b = k.lowering ? base->kpis.velocity_peak_mps : base->kpis.depth_peak_m;
-    const double c = k.lowering ? k.velocity_peak_mps : k.depth_peak_m;
-    out += fmt::format("  {:<36} {:>12.4f} {:>10}\n", "uncontrolled peak error", b,
-                       k.lowering ? "-" : opt(paper.uncontrolled_peak_m, 2));
-    out += fmt::format(
-        "  {:<36} {:>12.2f} {:>10}\n",
-        k.lowering ? "lowering-velocity error reduction [%]" : "heave-error reduction [%]",
-        b > 0 ? 100.0 * (1.0 - c / b) : 0.0,
-        k.lowering ? std::string("-") : opt(paper.reduction_pct, 1));
-    if (k.lowering) {
-      const double hb = base->kpis.depth_peak_m;
-      out += fmt::format("  {:<36} {:>12.2f} {:>10}\n", "heave-error reduction [%]",
-                         hb > 0 ? 100.0 * (1.0 - k.depth_peak_m / hb) : 0.0, "-");
-    }
-  }
+  sim::KpiFigures k = run.kpis;
+  k.name = run.name;
+  k.controller = run.controller == "softplc" ? "softplc, mode " + run.mode : run.controller;
+  std::string out = sim::FormatKpiTable(k, base ? &base->kpis : nullptr);
   if (run.plc_ran) {
     const auto& p = run.plc;
     out += fmt::format(
@@ -215,18 +181,6 @@ std::string Table(const CaseRun& run, const CaseRun* base) {
         p.stopped ? "STOP" : "RUN");
   }
   return out;
-}
-
-Kpis KpisOf(const sim::RunSummary& s) {
-  Kpis k;
-  k.depth_peak_m = s.depth_error_m.peak();
-  k.depth_rms_m = s.depth_error_m.rms();
-  k.velocity_peak_mps = s.velocity_error_mps.peak();
-  k.velocity_rms_mps = s.velocity_error_mps.rms();
-  k.lowering = s.lowering;
-  k.evaluation_start_s = s.evaluation_start_s;
-  k.duration_s = s.duration_s;
-  return k;
 }
 
 // softplc: the HIL loop. reference / none: the lead's offline plant with a native controller
@@ -245,7 +199,7 @@ CaseRun RunCase(const sim::Scenario& sc, const RunArgs& a, const std::string& co
   r.name = sc.name;
   r.controller = controller;
   r.out_dir = out_dir;
-  r.kpis = KpisOf(s);
+  r.kpis = sim::FiguresOf(s);
   return r;
 }
 
@@ -281,12 +235,8 @@ int RunMain(const RunArgs& a0) {
       std::printf("%s\n", Table(paper, &base).c_str());
       if (ctrl.plc.stopped || paper.plc.stopped) rc = 1;
       const bool low = base.kpis.lowering;
-      const auto peak = [&](const CaseRun& r) {
-        return low ? r.kpis.velocity_peak_mps : r.kpis.depth_peak_m;
-      };
-      const auto red = [&](const CaseRun& r) {
-        return peak(base) > 0 ? 100.0 * (1.0 - peak(r) / peak(base)) : 0.0;
-      };
+      const auto peak = [](const CaseRun& r) { return r.kpis.headline_peak(); };
+      const auto red = [&](const CaseRun& r) { return sim::ReductionPct(peak(r), peak(base)); };
       const auto pf = sim::PaperFigures(sc.name).reduction_pct;
       summary.push_back(fmt::format(
           "  {:<14} {:<9} {:>12.4f} {:>12.4f} {:>9.2f} {:>12.4f} {:>9.2f} {:>8}", sc.name,

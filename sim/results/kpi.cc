@@ -24,43 +24,63 @@ PaperKpi PaperFigures(const std::string& case_name) {
   return {};
 }
 
-std::string FormatKpiTable(const RunSummary& run, const RunSummary* uncontrolled) {
+KpiFigures FiguresOf(const RunSummary& run) {
   const auto get = [&](const std::string& k) {
     auto it = run.metadata.find(k);
     return it == run.metadata.end() ? std::string("?") : it->second;
   };
-  const std::string name = get("scenario");
-  const PaperKpi paper = PaperFigures(name);
-  std::string out;
-  out += fmt::format("{} (controller: {}, evaluation t >= {:.0f} s)\n", name, get("controller"),
-                     run.evaluation_start_s);
-  out += fmt::format("  {:<34} {:>12} {:>12}\n", "KPI", "this run", "paper");
-  const auto opt = [](std::optional<double> v, const char* f) {
-    return v ? fmt::format(fmt::runtime(f), *v) : std::string("-");
+  KpiFigures k;
+  k.name = get("scenario");
+  k.controller = get("controller");
+  k.evaluation_start_s = run.evaluation_start_s;
+  k.duration_s = run.duration_s;
+  k.lowering = run.lowering;
+  k.depth_peak_m = run.depth_error_m.peak();
+  k.depth_rms_m = run.depth_error_m.rms();
+  k.velocity_peak_mps = run.velocity_error_mps.peak();
+  k.velocity_rms_mps = run.velocity_error_mps.rms();
+  return k;
+}
+
+double ReductionPct(double peak, double uncontrolled_peak) {
+  return uncontrolled_peak > 0 ? 100.0 * (1.0 - peak / uncontrolled_peak) : 0.0;
+}
+
+std::string FormatKpiTable(const KpiFigures& run, const KpiFigures* uncontrolled) {
+  const PaperKpi paper = PaperFigures(run.name);
+  const auto opt = [](std::optional<double> v, int prec) {
+    return v ? fmt::format("{:.{}f}", *v, prec) : std::string("-");
   };
-  out +=
-      fmt::format("  {:<34} {:>12.4f} {:>12}\n", "depth error peak [m]", run.depth_error_m.peak(),
-                  uncontrolled ? "-" : opt(paper.uncontrolled_peak_m, "{:.2f}"));
-  out += fmt::format("  {:<34} {:>12.4f} {:>12}\n", "depth error RMS [m]", run.depth_error_m.rms(),
-                     "-");
+  const auto row = [](std::string_view label, double v, int prec, const std::string& ref) {
+    return fmt::format("  {:<37} {:>12.{}f} {:>10}\n", label, v, prec, ref);
+  };
+  std::string out = fmt::format("{} (controller {}, evaluation t >= {:.0f} s of {:.0f} s)\n",
+                                run.name, run.controller, run.evaluation_start_s, run.duration_s);
+  out += fmt::format("  {:<37} {:>12} {:>10}\n", "KPI", "this run", "paper");
+  out += row("depth error peak [m]", run.depth_peak_m, 4,
+             uncontrolled ? "-" : opt(paper.uncontrolled_peak_m, 2));
+  out += row("depth error RMS [m]", run.depth_rms_m, 4, "-");
   if (run.lowering) {
-    out += fmt::format("  {:<34} {:>12.4f} {:>12}\n", "lowering-velocity error peak [m/s]",
-                       run.velocity_error_mps.peak(), "-");
-    out += fmt::format("  {:<34} {:>12.4f} {:>12}\n", "lowering-velocity error RMS [m/s]",
-                       run.velocity_error_mps.rms(), "-");
+    out += row("lowering-velocity error peak [m/s]", run.velocity_peak_mps, 4, "-");
+    out += row("lowering-velocity error RMS [m/s]", run.velocity_rms_mps, 4, "-");
   }
   if (uncontrolled) {
-    const double base =
-        run.lowering ? uncontrolled->velocity_error_mps.peak() : uncontrolled->depth_error_m.peak();
-    const double ctrl = run.lowering ? run.velocity_error_mps.peak() : run.depth_error_m.peak();
-    const double red = base > 0 ? 100.0 * (1.0 - ctrl / base) : 0.0;
-    out += fmt::format("  {:<34} {:>12.4f} {:>12}\n", "uncontrolled peak error", base,
-                       run.lowering ? "-" : opt(paper.uncontrolled_peak_m, "{:.2f}"));
-    out += fmt::format("  {:<34} {:>12.2f} {:>12}\n",
-                       run.lowering ? "velocity-error reduction [%]" : "heave-error reduction [%]",
-                       red, opt(paper.reduction_pct, "{:.1f}"));
+    const double base = uncontrolled->headline_peak();
+    out += row("uncontrolled peak error", base, 4,
+               run.lowering ? "-" : opt(paper.uncontrolled_peak_m, 2));
+    out += row(run.lowering ? "lowering-velocity error reduction [%]" : "heave-error reduction [%]",
+               ReductionPct(run.headline_peak(), base), 2, opt(paper.reduction_pct, 1));
+    if (run.lowering) {
+      out += row("heave-error reduction [%]",
+                 ReductionPct(run.depth_peak_m, uncontrolled->depth_peak_m), 2, "-");
+    }
   }
   return out;
+}
+
+std::string FormatKpiTable(const RunSummary& run, const RunSummary* uncontrolled) {
+  const KpiFigures base = uncontrolled ? FiguresOf(*uncontrolled) : KpiFigures{};
+  return FormatKpiTable(FiguresOf(run), uncontrolled ? &base : nullptr);
 }
 
 }  // namespace hils::sim

@@ -47,7 +47,23 @@ struct PaperKpi {
 /// Paper figures by case name ("case_1-1" ...); empty optionals where the paper gives none.
 PaperKpi PaperFigures(const std::string& case_name);
 
-/// A plain-text KPI table of this run beside the paper's figures.
+/// The figures a KPI table shows, from a RunSummary or read back from summary.json.
+struct KpiFigures {
+  std::string name;        // case name, e.g. "case_1-3"
+  std::string controller;  // label, e.g. "reference" or "softplc, mode ahc"
+  double evaluation_start_s = 0.0, duration_s = 0.0;
+  bool lowering = false;
+  double depth_peak_m = 0.0, depth_rms_m = 0.0, velocity_peak_mps = 0.0, velocity_rms_mps = 0.0;
+  /// The headline peak: the lowering-velocity error for cases 2-x, else the depth error.
+  double headline_peak() const { return lowering ? velocity_peak_mps : depth_peak_m; }
+};
+KpiFigures FiguresOf(const RunSummary& run);
+/// Peak-error reduction of `run` against `uncontrolled`, %: 100 (1 - peak / peak_uncontrolled).
+double ReductionPct(double peak, double uncontrolled_peak);
+
+/// A plain-text KPI table of this run beside the paper's figures (and the reduction against the
+/// same case uncontrolled, when given).
+std::string FormatKpiTable(const KpiFigures& run, const KpiFigures* uncontrolled);
 std::string FormatKpiTable(const RunSummary& run, const RunSummary* uncontrolled);
 
 }  // namespace hils::sim
