@@ -9,7 +9,13 @@ PACKAGES=(
   libeigen3-dev libmodbus-dev libboost-dev libboost-system-dev libyaml-cpp-dev libcli11-dev
   libspdlog-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-pymodbus mbpoll
+  chromium
 )
+# Node.js and npm build the web front end and run the browser tests (tests/web, playwright-core
+# driving the chromium above). Debian's nodejs/npm only where there is no node yet: a machine's
+# own newer Node.js (with its bundled npm) is kept.
+command -v node >/dev/null 2>&1 || PACKAGES+=(nodejs)
+command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

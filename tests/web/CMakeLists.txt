@@ -1,0 +1,48 @@
+# Headless browser tests: Debian's chromium driven by playwright-core (no browser download; it is
+# launched with executablePath /usr/bin/chromium). Not GoogleTest: each test is a node script
+# registered with add_test. A script exits 77 (a clean CTest skip) when chromium or
+# tests/web/node_modules is missing; scripts/setup.sh installs chromium, and the build runs
+# `npm ci` here (package-lock.json pins playwright-core).
+option(HILS_WEB_TESTS "Browser tests of the web view and the report (needs node, npm, chromium)" ON)
+if(NOT HILS_WEB_TESTS)
+  return()
+endif()
+find_program(HILS_NODE node)
+find_program(HILS_NPM npm)
+set(HILS_CHROMIUM /usr/bin/chromium CACHE FILEPATH "Chromium binary for the browser tests")
+if(NOT HILS_NODE OR NOT HILS_NPM)
+  message(STATUS "browser tests: node or npm not found; tests/web not registered")
+  return()
+endif()
+if(NOT EXISTS ${HILS_CHROMIUM})
+  message(STATUS "browser tests: ${HILS_CHROMIUM} not found; they will be skipped")
+endif()
+
+# playwright-core into tests/web/node_modules (gitignored), again only when the lock changes.
+set(stamp ${CMAKE_CURRENT_BINARY_DIR}/npm-ci.stamp)
+add_custom_command(
+  OUTPUT ${stamp}
+  COMMAND ${HILS_NPM} ci --no-audit --no-fund --loglevel=error
+  COMMAND ${CMAKE_COMMAND} -E touch ${stamp}
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/package.json ${CMAKE_CURRENT_SOURCE_DIR}/package-lock.json
+  COMMENT "tests/web: npm ci (playwright-core)"
+  VERBATIM)
+add_custom_target(web_test_deps ALL DEPENDS ${stamp})
+
+set(HILS_WEB_ARTIFACTS ${CMAKE_BINARY_DIR}/test-artifacts/web)
+set(env
+    HILS_BIN=$<TARGET_FILE:hils>
+    HILS_SOURCE_DIR=${CMAKE_SOURCE_DIR}
+    HILS_WEB_ARTIFACTS=${HILS_WEB_ARTIFACTS}
+    HILS_WEB_ROOT=${CMAKE_BINARY_DIR}/web
+    HILS_CHROMIUM=${HILS_CHROMIUM})
+foreach(t report_page live_view)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.test.mjs)
+    add_test(NAME web_${t} COMMAND ${HILS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/${t}.test.mjs
+             WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+    # One browser test at a time: on 2 cores two Chromiums would distort the push-rate check.
+    set_tests_properties(web_${t} PROPERTIES ENVIRONMENT "${env}" SKIP_RETURN_CODE 77
+                         TIMEOUT 240 LABELS web RESOURCE_LOCK hils_chromium)
+  endif()
+endforeach()
