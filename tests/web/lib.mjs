@@ -115,6 +115,7 @@ export function start(cmd, args, { cwd = env.source } = {}) {
 export const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
 /// Polls fn() until it returns a truthy value or timeoutMs passes (then throws with what).
+/// A thrown error counts as "not yet", except one with .fatal set, which ends the wait.
 export async function until(fn, what, timeoutMs = 15000, everyMs = 100) {
   const t0 = Date.now();
   let last;
@@ -123,6 +124,7 @@ export async function until(fn, what, timeoutMs = 15000, everyMs = 100) {
       last = await fn();
       if (last) return last;
     } catch (e) {
+      if (e.fatal) throw e;
       last = e.message;
     }
     await sleep(everyMs);

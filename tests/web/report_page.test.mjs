@@ -8,7 +8,8 @@
 //    paper cells show Zhao, Roh & Ham's 0.43 m and 98.3 % for case 1-1.
 // The checker is then run on corrupted copies (a figure removed, a KPI digit changed, a curve
 // emptied) and must report each, so the test is shown to be able to fail.
-// Screenshots: report.png (full page) and report_top.png (1280x720) in the artifact dir.
+// Screenshots: report.png (full page), report_top.png (1280x720) and report_depth_error.png
+// (Fig. 2) in the artifact dir.
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import os from 'node:os';
@@ -160,6 +161,7 @@ async function main() {
     await page.evaluate(() => window.scrollTo(0, 0));
     await page.screenshot({ path: path.join(out, 'report_top.png') });
     await page.screenshot({ path: path.join(out, 'report.png'), fullPage: true });
+    await page.locator('figure').nth(1).screenshot({ path: path.join(out, 'report_depth_error.png') });
 
     // Each fig_*.svg file opens on its own and has a size.
     for (const f of FIGURES) {
