@@ -237,8 +237,14 @@ RuntimeReport ScanRuntime::Run(const std::atomic<bool>& stop) {
     }
 
     if (options_.lockstep) {
-      if (!up) {  // wait for the next reconnect attempt instead of spinning
-        const timespec ts = ToTimespec(std::max(next_connect_ns_, end));
+      // Paced (someone is watching the web view): cycle k may not start before k T / pace.
+      const int64_t paced =
+          up && options_.pace > 0
+              ? start_ns +
+                    static_cast<int64_t>(static_cast<double>(index * period_ns) / options_.pace)
+              : 0;
+      if (!up || paced > end) {  // not up: wait for the next reconnect attempt, not spin
+        const timespec ts = ToTimespec(up ? paced : std::max(next_connect_ns_, end));
         while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
           if (stop.load()) break;
         }

@@ -25,6 +25,7 @@ namespace hils::plc {
 struct RuntimeOptions {
   double cycle_s = 0.010;
   bool lockstep = false;
+  double pace = 0.0;              // lockstep: run at most this many times real time; 0 = flat out
   int64_t max_cycles = 0;         // 0: until stop is requested
   double reconnect_min_s = 0.05;  // first retry delay; doubles per failure
   double reconnect_max_s = 2.0;

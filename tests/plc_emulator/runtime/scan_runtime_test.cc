@@ -115,6 +115,33 @@ TEST(ScanRuntime, LockstepLoopFollowsClosedFormAndBatchesRequests) {
   EXPECT_EQ(ServerValue(server, "valve_cmd"), 0.0);
 }
 
+// Paced lockstep (for watching a run): 50 cycles of 10 ms at pace 2 cannot take less than
+// 0.25 s of wall time, and the result is the same closed form as flat out.
+TEST(ScanRuntime, PacedLockstepRunsNoFasterThanAskedAndKeepsTheResult) {
+  FakeModbusServer server;
+  ToyPlant(server);
+  FakeProgram prog = PController();
+  ModbusTcpOptions mo;
+  mo.port = server.port();
+  ModbusTcpTransport io(mo);
+  RuntimeOptions opt;
+  opt.cycle_s = kCycleS;
+  opt.lockstep = true;
+  opt.pace = 2.0;
+  opt.max_cycles = 50;
+  ScanRuntime rt(prog, BuildIoPlan(Bindings(), SpecsFromMap(Map()), "map", prog), io, opt);
+  std::atomic<bool> stop{false};
+  const auto t0 = std::chrono::steady_clock::now();
+  const RuntimeReport rep = rt.Run(stop);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(rep.cycles, 50);
+  EXPECT_GE(wall_s, 49 * kCycleS / opt.pace);
+  const double expected =
+      kSetpoint - kSetpoint * std::pow(1 - kGainPctPerM * kSpeedMps * kCycleS / 100, 50);
+  EXPECT_NEAR(ServerValue(server, "manifold_depth"), expected, 1e-3);
+}
+
 TEST(ScanRuntime, FaultStopsPlcWithSafeOutputsAndKeepsServing) {
   FakeModbusServer server;
   ToyPlant(server);
