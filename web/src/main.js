@@ -24,6 +24,10 @@ const view = {
   canvasStats: () => (plantView ? plantView.canvasStats() : null),
   seaElevation: (x, y, t) => (plantView ? plantView.elevation(x, y, t) : null),
   displayTime: () => (plantView ? plantView.tDisplay : null),
+  /** ROV inset in drawing-buffer pixels, GL origin bottom-left: {x, y, w, h} (null before). */
+  get rovRect() {
+    return plantView && plantView.rovRect ? { ...plantView.rovRect } : null;
+  },
 };
 window.hilsView = view;
 
@@ -220,11 +224,11 @@ function loop() {
     if (plantView) {
       try {
         if (plantView.render(dt)) view.sceneReady = true;
-        const rect = plantView.rovRect;
+        const rect = plantView.rovRectCss;
         const label = $('#rov-label');
         if (rect) {
           label.hidden = false;
-          label.style.setProperty('--rov-h', `${rect.h / plantView.renderer.getPixelRatio()}px`);
+          label.style.setProperty('--rov-h', `${rect.h}px`);
         }
       } catch (e) {
         view.webglError = String((e && e.message) || e);

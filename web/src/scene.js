@@ -11,7 +11,7 @@
 // standing off the deck.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import { fillShaderData, makeSea, elevation } from './sea.js';
+import { fillShaderData, makeSea, elevation, rampFactor } from './sea.js';
 
 const SKY = new THREE.Color(0xa9c6dc);
 const DEEP = new THREE.Color(0x0b2f44);
@@ -19,15 +19,34 @@ const CRANE_YELLOW = 0xf2b705;
 
 const seaVertex = /* glsl */ `
 #define MAXC __MAXC__
+uniform vec2 uOffset;
+#ifdef PROFILE
+uniform sampler2D uProfile;
+uniform vec2 uDir;
+uniform float uSmax, uC, uSinhC;
+uniform int uN;
+#else
 uniform vec4 uWave[MAXC];
 uniform int uCount;
-uniform vec2 uOffset;
+#endif
 varying vec3 vWorldPos;
 varying vec3 vNormalW;
 #include <fog_pars_vertex>
 void main() {
   vec2 p = position.xy + uOffset;
   float z = 0.0, dx = 0.0, dy = 0.0;
+#ifdef PROFILE
+  // Long-crested sea: zeta depends on s = (p - grid centre) . dir only; the profile f(s), f'(s)
+  // is sampled (sinh-spaced, fine near the ship) from all components every frame on the CPU.
+  float sl = dot(position.xy, uDir);
+  float u = asinh(clamp(sl / uSmax, -1.0, 1.0) * uSinhC) / uC;
+  float fi = clamp((u + 1.0) * 0.5 * float(uN - 1), 0.0, float(uN - 1) - 0.001);
+  int i0 = int(floor(fi));
+  vec2 fv = mix(texelFetch(uProfile, ivec2(i0, 0), 0).rg, texelFetch(uProfile, ivec2(i0 + 1, 0), 0).rg, fi - float(i0));
+  z = fv.x;
+  dx = fv.y * uDir.x;
+  dy = fv.y * uDir.y;
+#else
   for (int i = 0; i < MAXC; i++) {
     if (i >= uCount) break;
     vec4 w = uWave[i];
@@ -38,6 +57,7 @@ void main() {
     dx += w.z * d;
     dy += w.w * d;
   }
+#endif
   vec4 wp = modelMatrix * vec4(position.xy, z, 1.0);
   vWorldPos = wp.xyz;
   vNormalW = normalize(mat3(modelMatrix) * vec3(-dx, -dy, 1.0));
@@ -372,18 +392,44 @@ export class PlantView {
     // Sea: vertex shader over the plant's components (largest first if the GPU has too few uniforms).
     const maxVU = renderer.capabilities.maxVertexUniforms || 256;
     const maxComps = Math.max(1, Math.min(256, maxVU - 48));
-    this.nComps = Math.min(this.sea.comps.length, maxComps);
-    this.seaDropped = this.sea.comps.length - this.nComps;
-    const maxc = Math.max(1, this.nComps);
+    const n = this.sea.comps.length;
+    const b0 = n ? this.sea.comps[0].b : 0;
+    // A long-crested sea (one heading, the plant's model) with more than a few components uses
+    // the profile texture: exact components, cost independent of their number. Otherwise a
+    // uniform array, one vec4 per component (largest first if the GPU has too few uniforms).
+    this.profileMode = n > 4 && this.sea.comps.every((c) => Math.abs(c.b - b0) < 1e-9) && !q.has('noprofile');
+    this.nComps = this.profileMode ? n : Math.min(n, maxComps);
+    this.seaDropped = n - this.nComps;
+    const maxc = Math.max(1, this.profileMode ? 1 : this.nComps);
     this.waveData = new Float32Array(4 * maxc);
+    const seaHalf = 2500;
+    const extra = {};
+    const defines = {};
+    if (this.profileMode) {
+      const N = 2048, c = 4, smax = seaHalf * Math.SQRT2 + 10;
+      this.profile = { N, c, smax, dir: [Math.cos(b0), Math.sin(b0)], data: new Float32Array(4 * N), center: null };
+      this.profile.tex = new THREE.DataTexture(this.profile.data, N, 1, THREE.RGBAFormat, THREE.FloatType);
+      this.profile.tex.minFilter = this.profile.tex.magFilter = THREE.NearestFilter;
+      this.profile.tex.needsUpdate = true;
+      Object.assign(extra, {
+        uProfile: { value: this.profile.tex },
+        uDir: { value: new THREE.Vector2(...this.profile.dir) },
+        uSmax: { value: smax },
+        uC: { value: c },
+        uSinhC: { value: Math.sinh(c) },
+        uN: { value: N },
+      });
+      defines.PROFILE = 1;
+    } else {
+      Object.assign(extra, { uWave: { value: this.waveData }, uCount: { value: this.nComps } });
+    }
     const seaMat = new THREE.ShaderMaterial({
       vertexShader: seaVertex.replace('__MAXC__', String(maxc)),
       fragmentShader: seaFragment,
+      defines,
       uniforms: THREE.UniformsUtils.merge([
         THREE.UniformsLib.fog,
         {
-          uWave: { value: this.waveData },
-          uCount: { value: this.nComps },
           uOffset: { value: new THREE.Vector2(0, 0) },
           uSunDir: { value: this.sunDirThree },
           uDeep: { value: new THREE.Color(0x0d3b52) },
@@ -396,9 +442,10 @@ export class PlantView {
       transparent: true,
       side: THREE.DoubleSide,
     });
-    seaMat.uniforms.uWave.value = this.waveData; // merge() clones; keep our array live
+    // merge() clones values; keep our live arrays/textures.
+    for (const [k, v] of Object.entries(extra)) seaMat.uniforms[k] = v;
     this.seaMat = seaMat;
-    const seaMesh = new THREE.Mesh(seaGeometry(this.seaSegments, 2500), seaMat);
+    const seaMesh = new THREE.Mesh(seaGeometry(this.seaSegments, seaHalf), seaMat);
     seaMesh.name = 'sea';
     seaMesh.frustumCulled = false;
     seaMesh.renderOrder = 10;
@@ -524,14 +571,15 @@ export class PlantView {
     this.controls.update();
 
     const r = this.renderer;
-    const w = r.domElement.width, h = r.domElement.height;
+    // Viewport and scissor are in CSS pixels (three.js scales them by the pixel ratio).
+    const size = r.getSize(new THREE.Vector2());
+    const w = size.x, h = size.y;
     r.setScissorTest(false);
     r.setViewport(0, 0, w, h);
     r.setClearColor(SKY);
     r.clear();
-    // Main camera: underwater fog when the camera is below the surface.
-    const camPlantZ = -0; // three y is plant z
-    const below = this.camera.position.y < camPlantZ;
+    // Main camera: underwater fog when the camera is below the surface (three y = plant z).
+    const below = this.camera.position.y < 0;
     this.scene.fog = below ? this.waterFog : this.airFog;
     this.scene.background = below ? DEEP : SKY;
     this.seaMesh.visible = true;
@@ -540,8 +588,10 @@ export class PlantView {
     if (this.rovEnabled && pose) {
       const iw = Math.round(Math.min(w * 0.32, h * 0.45 * (4 / 3)));
       const ih = Math.round(iw * 0.75);
-      const x0 = w - iw - Math.round(8 * r.getPixelRatio()), y0 = Math.round(8 * r.getPixelRatio());
-      this.rovRect = { x: x0, y: y0, w: iw, h: ih };
+      const x0 = w - iw - 8, y0 = 8;
+      this.rovRectCss = { x: x0, y: y0, w: iw, h: ih };
+      const pr = r.getPixelRatio(); // drawing-buffer pixels, GL origin bottom-left (tests)
+      this.rovRect = { x: Math.round(x0 * pr), y: Math.round(y0 * pr), w: Math.round(iw * pr), h: Math.round(ih * pr) };
       r.setScissorTest(true);
       r.setScissor(x0, y0, iw, ih);
       r.setViewport(x0, y0, iw, ih);
@@ -568,6 +618,50 @@ export class PlantView {
       this.adaptResolution(now);
     }
     return !!pose;
+  }
+
+  /**
+   * Long-crested profile at time t: f(s) = sum C_j cos(k_j s') + S_j sin(k_j s'), s' = s + s0,
+   * s0 = centre . dir. cos/sin(k_j s') are tabulated once per grid centre; per frame it is
+   * N x n multiply-adds, in double precision.
+   */
+  fillProfile(t, cx, cy) {
+    const P = this.profile, comps = this.sea.comps, n = comps.length, N = P.N;
+    if (!P.center || P.center[0] !== cx || P.center[1] !== cy) {
+      P.center = [cx, cy];
+      const s0 = cx * P.dir[0] + cy * P.dir[1];
+      P.cos = new Float64Array(n * N);
+      P.sin = new Float64Array(n * N);
+      P.k = comps.map((c) => c.k);
+      const sh = Math.sinh(P.c);
+      for (let i = 0; i < N; i++) {
+        const u = -1 + (2 * i) / (N - 1);
+        const sw = (P.smax * Math.sinh(P.c * u)) / sh + s0;
+        for (let j = 0; j < n; j++) {
+          P.cos[j * N + i] = Math.cos(comps[j].k * sw);
+          P.sin[j * N + i] = Math.sin(comps[j].k * sw);
+        }
+      }
+      P.f = new Float64Array(N);
+      P.fd = new Float64Array(N);
+    }
+    const r = rampFactor(this.sea.ramp_s, t);
+    P.f.fill(0);
+    P.fd.fill(0);
+    for (let j = 0; j < n; j++) {
+      const c = comps[j], ph = c.w * t + c.phi;
+      const C = r * c.a * Math.cos(ph), S = r * c.a * Math.sin(ph), k = c.k;
+      const cs = P.cos.subarray(j * N, j * N + N), sn = P.sin.subarray(j * N, j * N + N);
+      for (let i = 0; i < N; i++) {
+        P.f[i] += C * cs[i] + S * sn[i];
+        P.fd[i] += k * (S * cs[i] - C * sn[i]);
+      }
+    }
+    for (let i = 0; i < N; i++) {
+      P.data[4 * i] = P.f[i];
+      P.data[4 * i + 1] = P.fd[i];
+    }
+    P.tex.needsUpdate = true;
   }
 
   /** Dynamic resolution: drop the pixel ratio while below 12 fps (to half), raise it above 40. */
@@ -603,10 +697,11 @@ export class PlantView {
     this.refRing.position.set(m[0], m[1], refZ);
 
     // Sea at the same plant time, centred on the vessel (grid snapped so it does not swim).
-    fillShaderData(this.sea, t, this.waveData, this.nComps);
     const snap = 50;
     this.seaMesh.position.set(Math.round(v[0] / snap) * snap, Math.round(v[1] / snap) * snap, 0);
     this.seaMat.uniforms.uOffset.value.set(this.seaMesh.position.x, this.seaMesh.position.y);
+    if (this.profileMode) this.fillProfile(t, this.seaMesh.position.x, this.seaMesh.position.y);
+    else fillShaderData(this.sea, t, this.waveData, this.nComps);
 
     // ROV: holds station beside the manifold at the reference depth, looking at it.
     const rovPlant = [m[0] + 0.9 * mu.L + 6, m[1] + 0.9 * mu.W + 6, refZ + 1.5];
