@@ -23,6 +23,7 @@ const view = {
   acks: [],
   canvasStats: () => (plantView ? plantView.canvasStats() : null),
   seaElevation: (x, y, t) => (plantView ? plantView.elevation(x, y, t) : null),
+  setView: (name) => plantView && plantView.setView(name),
   displayTime: () => (plantView ? plantView.tDisplay : null),
   /** ROV inset in drawing-buffer pixels, GL origin bottom-left: {x, y, w, h} (null before). */
   get rovRect() {
@@ -80,6 +81,15 @@ async function initScene(info) {
     view.glRenderer = plantView.glRenderer;
     view.seaComponents = plantView.sea.comps.length;
     view.seaComponentsDrawn = plantView.nComps;
+    const bar = $('#view-buttons');
+    bar.hidden = false;
+    bar.addEventListener('click', (e) => {
+      const v = e.target.closest('button')?.dataset.view;
+      if (!v) return;
+      if (v === 'rov') {
+        plantView.rovEnabled = !plantView.rovEnabled;
+      } else plantView.setView(v);
+    });
   } catch (e) {
     view.webglError = String((e && e.message) || e);
     msg.hidden = false;
@@ -226,9 +236,14 @@ function loop() {
         if (plantView.render(dt)) view.sceneReady = true;
         const rect = plantView.rovRectCss;
         const label = $('#rov-label');
-        if (rect) {
-          label.hidden = false;
+        const frameEl = $('#rov-frame');
+        const on = !!(rect && plantView.rovEnabled);
+        label.hidden = !on;
+        frameEl.hidden = !on;
+        if (on) {
           label.style.setProperty('--rov-h', `${rect.h}px`);
+          const ch = plantView.canvas.clientHeight;
+          Object.assign(frameEl.style, { left: `${rect.x}px`, top: `${ch - rect.y - rect.h}px`, width: `${rect.w}px`, height: `${rect.h}px` });
         }
       } catch (e) {
         view.webglError = String((e && e.message) || e);

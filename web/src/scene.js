@@ -372,7 +372,8 @@ export class PlantView {
     const scene = new THREE.Scene();
     scene.background = SKY.clone();
     this.airFog = new THREE.Fog(SKY.getHex(), 250, 2200);
-    this.waterFog = new THREE.FogExp2(DEEP.getHex(), 0.02);
+    this.waterFog = new THREE.FogExp2(DEEP.getHex(), 0.02); // ROV: murky, tens of metres
+    this.wideWaterFog = new THREE.FogExp2(DEEP.getHex(), 0.0025); // main camera under water
     scene.fog = this.airFog;
     this.scene = scene;
 
@@ -461,10 +462,10 @@ export class PlantView {
 
     // Rope tip -> hook: a 1-px line (always visible) plus a thin cylinder for close views.
     this.ropeGeom = new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(), new THREE.Vector3()]);
-    const rope = new THREE.Line(this.ropeGeom, new THREE.LineBasicMaterial({ color: 0x1a1a1a }));
+    const rope = new THREE.Line(this.ropeGeom, new THREE.LineBasicMaterial({ color: 0x9aa0a6 }));
     rope.frustumCulled = false;
     plant.add(rope);
-    this.ropeTube = new Segment(new THREE.CylinderGeometry(0.12, 0.12, 1, 6), new THREE.MeshBasicMaterial({ color: 0x222222 }), plant);
+    this.ropeTube = new Segment(new THREE.CylinderGeometry(0.12, 0.12, 1, 6), new THREE.MeshBasicMaterial({ color: 0x8a9096 }), plant);
 
     // Reference (target) depth marker: a green rectangle where the manifold centre should be.
     const m = this.manifold.userData;
@@ -580,7 +581,7 @@ export class PlantView {
     r.clear();
     // Main camera: underwater fog when the camera is below the surface (three y = plant z).
     const below = this.camera.position.y < 0;
-    this.scene.fog = below ? this.waterFog : this.airFog;
+    this.scene.fog = below ? this.wideWaterFog : this.airFog;
     this.scene.background = below ? DEEP : SKY;
     this.seaMesh.visible = true;
     r.render(this.scene, this.camera);
@@ -607,6 +608,8 @@ export class PlantView {
       this.scene.fog = this.airFog;
       this.scene.background = SKY;
       r.setScissorTest(false);
+    } else {
+      this.rovRect = this.rovRectCss = null;
     }
     this.framesRendered++;
     this._fpsFrames++;
@@ -678,7 +681,35 @@ export class PlantView {
     }
   }
 
+  /** Camera presets: 'ship' (starboard quarter), 'crane' (close to the boom), 'lift' (side
+   * view under water from the hull down to the manifold). */
+  setView(name) {
+    const p = this.lastPose;
+    const O = p ? p.vessel : [0, 0, 0];
+    const tip = p ? p.crane[4] : [-25, -17, 30];
+    const top = p ? p.crane[1] : [-25, -6.5, 13];
+    const m = p ? p.manifold : [tip[0], tip[1], -200];
+    let cam, tgt;
+    if (name === 'crane') {
+      cam = [tip[0] - 40, tip[1] - 38, tip[2] + 6];
+      tgt = [(top[0] + tip[0]) / 2, (top[1] + tip[1]) / 2, (top[2] + tip[2]) / 2];
+    } else if (name === 'lift') {
+      const zc = (tip[2] + m[2]) / 2;
+      const span = tip[2] - m[2] + 40;
+      const d = span / 2 / Math.tan((this.camera.fov * Math.PI) / 360) * 1.1;
+      cam = [tip[0] - 0.25 * d, tip[1] - d, zc];
+      tgt = [tip[0], tip[1], zc];
+    } else {
+      cam = [O[0] - 120, O[1] - 115, O[2] + 55];
+      tgt = [O[0] - 12, O[1] - 8, O[2] + 4];
+    }
+    this.camera.position.copy(this.toThree(cam));
+    this.controls.target.copy(this.toThree(tgt));
+    this.controls.update();
+  }
+
   applyPose(pose, t) {
+    this.lastPose = pose;
     const v = pose.vessel;
     this.vessel.position.set(v[0], v[1], v[2]);
     this.vessel.rotation.set(v[3], v[4], v[5], 'ZYX');
