@@ -530,16 +530,19 @@ export class PlantView {
     const ref = Number.isFinite(sig.reference_depth) ? sig.reference_depth : sig.target_depth;
     const refOffset = Number.isFinite(ref) && Number.isFinite(sig.manifold_depth) ? -(ref - sig.manifold_depth) : 0;
     this.buffer.push({ t, wall, scene: { vessel: msg.scene.vessel, crane: msg.scene.crane, manifold: msg.scene.manifold, refOffset } });
-    while (this.buffer.length > 2 && this.buffer[0].t < t - 5) this.buffer.shift();
+    while (this.buffer.length > 2 && this.buffer[0].wall < wall - 10) this.buffer.shift();
     if (this.buffer.length > 400) this.buffer.shift();
-    // Plant rate and push interval over the last ~3 s of wall time: robust to messages that
+    // Plant rate and push interval over the last ~8 s of wall time: robust to messages that
     // arrive in bursts when the page's main thread was busy.
     let i = this.buffer.length - 1;
-    while (i > 0 && wall - this.buffer[i - 1].wall < 3) i--;
+    while (i > 0 && wall - this.buffer[i - 1].wall < 8) i--;
     const A = this.buffer[i], n = this.buffer.length - 1 - i;
     if (n >= 3 && wall - A.wall > 0.3) {
       this.rate = Math.min(Math.max((t - A.t) / (wall - A.wall), 0), 1000);
       this.pushInterval = (wall - A.wall) / n;
+      let gap = 0;
+      for (let j = i + 1; j < this.buffer.length; j++) gap = Math.max(gap, this.buffer[j].wall - this.buffer[j - 1].wall);
+      this.maxGap = Math.min(gap, 1.0);
     }
   }
 
@@ -548,13 +551,17 @@ export class PlantView {
     if (!this.buffer.length) return null;
     const newest = this.buffer[this.buffer.length - 1];
     const nowWall = performance.now() / 1000;
-    const delay = 1.5 * this.pushInterval * this.rate;
+    // Lag behind the newest push: enough to bridge the longest recent gap between pushes (they
+    // arrive in bursts when the page or the box is busy); rises at once, decays slowly.
+    const want = Math.max(1.5 * this.pushInterval, 1.2 * (this.maxGap || 0)) * this.rate;
+    this.delay = want > (this.delay || 0) ? want : this.delay + (want - this.delay) * Math.min(1, dtWall * 0.2);
+    const delay = this.delay;
     const target = newest.t + (nowWall - newest.wall) * this.rate - delay;
     if (this.tDisplay == null || Math.abs(target - this.tDisplay) > Math.max(1, 10 * delay)) {
       this.tDisplay = Math.min(target, newest.t);
     } else {
       this.tDisplay += dtWall * this.rate;
-      this.tDisplay += (target - this.tDisplay) * Math.min(1, dtWall * 3);
+      this.tDisplay += (target - this.tDisplay) * Math.min(1, dtWall * 1.0);
     }
     this.tDisplay = Math.min(this.tDisplay, newest.t); // a paused plant freezes the picture
     return this.tDisplay;
