@@ -18,6 +18,15 @@
 namespace hils::apps {
 namespace {
 
+// The built front end: the build's web/ output (H2's HILS_WEB_ROOT), else build/web in the tree.
+std::string DefaultWebRoot() {
+#ifdef HILS_WEB_ROOT
+  return HILS_WEB_ROOT;
+#else
+  return std::string(HILS_SOURCE_DIR) + "/build/web";
+#endif
+}
+
 std::string ResolvePath(const std::string& path) {
   if (std::filesystem::exists(path) || std::filesystem::path(path).is_absolute()) return path;
   const std::string in_tree = std::string(HILS_SOURCE_DIR) + "/" + path;
@@ -40,6 +49,9 @@ struct Args {
   double quantum_ms = 10.0, duration_s = 0.0, idle_timeout_s = 60.0, heartbeat_timeout_ms = 1000;
   double record_every_ms = 0.0;
   int max_clients = 16;
+  std::string http, web_root = DefaultWebRoot();
+  bool http_control = false;
+  double http_rate_hz = 25.0;
 };
 
 int RunGateway(const Args& a) {
@@ -68,10 +80,27 @@ int RunGateway(const Args& a) {
                 {"scenario_file", scenario.file},
                 {"seed", std::to_string(scenario.seed)}};
   o.handle_signals = true;
+  o.http_listen = a.http;
+  o.http_control = a.http_control;
+  o.http_rate_hz = a.http_rate_hz;
+  o.web_root = a.web_root;
   gateway::Gateway gw(std::move(o), sim::MakePlant(scenario));
   std::fprintf(stderr, "hils gateway: %s on %s:%u, clock %s, map %s%s; Ctrl-C to stop\n",
                scenario.name.c_str(), host.c_str(), gw.port(), a.clock.c_str(), a.map.c_str(),
                a.out.empty() ? "" : (", recording to " + a.out).c_str());
+  if (!a.http.empty()) {
+    std::string web_host = gateway::ParseListen(a.http).first;
+    if (web_host == "0.0.0.0" || web_host == "[::]") web_host = "127.0.0.1";
+    const bool built = std::filesystem::exists(a.web_root + "/index.html");
+    std::fprintf(stderr, "hils gateway: web view http://%s:%u/ (%s, %.0f Hz)%s\n", web_host.c_str(),
+                 gw.http_port(), a.http_control ? "operator controls enabled" : "read-only",
+                 a.http_rate_hz,
+                 built ? ""
+                       : (", front end not built: " + a.web_root +
+                          "/index.html missing, / "
+                          "shows a placeholder")
+                             .c_str());
+  }
   gw.Run();
   const gateway::GatewayStats s = gw.stats();
   std::fprintf(stderr,
@@ -117,6 +146,16 @@ void AddGatewayCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--record-every-ms", a.record_every_ms,
                   "timeseries.csv row period (default: the scenario's log interval)");
+  cmd->add_option("--http", a.http,
+                  "Serve the live web view on HOST:PORT, e.g. 127.0.0.1:8080 (default: off)");
+  cmd->add_flag("--http-control", a.http_control,
+                "Let web clients write the operator controls (target_depth, lowering_speed, "
+                "ahc_mode)");
+  cmd->add_option("--http-rate-hz", a.http_rate_hz, "Web view state pushes per second")
+      ->check(CLI::Range(1.0, 100.0))
+      ->capture_default_str();
+  cmd->add_option("--web-root", a.web_root, "Folder of the built front end (index.html)")
+      ->capture_default_str();
   cmd->callback([] { ExitCode() = RunGateway(a); });
 }
 

@@ -21,11 +21,15 @@ EventLog::~EventLog() { Close(); }
 
 void EventLog::Add(double sim_time_s, std::string_view kind, std::string_view message) {
   ++count_;
-  if (!file_) return;
+  if (!file_ && !observer_) return;
   const auto now =
       std::chrono::time_point_cast<std::chrono::milliseconds>(std::chrono::system_clock::now());
-  fmt::print(file_, "{:%Y-%m-%dT%H:%M:%S}Z t={:.3f} {}: {}\n", now, sim_time_s, kind, message);
-  std::fflush(file_);
+  const std::string wall = fmt::format("{:%Y-%m-%dT%H:%M:%S}Z", now);
+  if (file_) {
+    fmt::print(file_, "{} t={:.3f} {}: {}\n", wall, sim_time_s, kind, message);
+    std::fflush(file_);
+  }
+  if (observer_) observer_(EventRecord{sim_time_s, wall, kind, message});
 }
 
 void EventLog::Close() {

@@ -5,15 +5,20 @@
 #include <cmath>
 #include <csignal>
 #include <cstring>
+#include <limits>
 #include <list>
 #include <stdexcept>
 
 #include <fmt/format.h>
 #include <boost/asio.hpp>
 
+#include "config/loader/json.h"
 #include "gateway/event_log.h"
 #include "gateway/modbus.h"
 #include "gateway/register_image.h"
+#include "gateway/web_json.h"
+#include "gateway/web_server.h"
+#include "gateway/web_state.h"
 #include "sim/results/recorder.h"
 
 namespace hils::gateway {
@@ -45,7 +50,7 @@ std::pair<std::string, uint16_t> ParseListen(const std::string& s) {
   return {host, static_cast<uint16_t>(p)};
 }
 
-class Gateway::Impl : public WriteListener {
+class Gateway::Impl : public WriteListener, public WebBackend {
  public:
   Impl(GatewayOptions options, std::unique_ptr<sim::PlantInterface> plant);
 
@@ -55,9 +60,20 @@ class Gateway::Impl : public WriteListener {
   }
   GatewayStats Stats() const;
   uint16_t port() const { return acceptor_.local_endpoint().port(); }
+  uint16_t http_port() const { return web_ ? web_->port() : 0; }
 
   // WriteListener: a client write was applied.
   void OnWrite(const std::vector<int>& entries) override;
+
+  // WebBackend: the web view's JSON and control messages.
+  std::string InfoJson() override;
+  std::string StateJson() override;
+  std::string EventsJson(uint64_t from, uint64_t to) override { return web_events_.Json(from, to); }
+  std::string OnMessage(std::string_view text, const std::string& peer, bool same_origin) override;
+  void OnEvent(std::string_view kind, const std::string& message) override {
+    web_clients_ = web_ ? web_->ws_clients() : 0;
+    Event(kind, message);
+  }
 
  private:
   class Session;
@@ -69,6 +85,9 @@ class Gateway::Impl : public WriteListener {
   void ArmTick();
   void ArmSweep();
   void OnTick();
+  void ArmPush();
+  void Push();
+  std::string StateHead();
   void Shutdown(const std::string& why);
   void Finish();
   size_t HandleFrame(const MbapHeader& h, const uint8_t* frame, uint8_t* out,
@@ -86,6 +105,15 @@ class Gateway::Impl : public WriteListener {
   std::unique_ptr<asio::signal_set> signals_;
   RegisterImage image_;
   std::list<std::shared_ptr<Session>> sessions_;
+
+  // Web view (event-loop thread only, except the atomics below).
+  std::unique_ptr<WebServer> web_;
+  asio::steady_timer push_;
+  std::chrono::nanoseconds push_period_{};
+  Clock::time_point next_push_;
+  WebEventRing web_events_;
+  std::vector<int> web_controls_;  // entries a web client may write
+  long web_seq_ = 0;
 
   // Plant and clock state (event-loop thread only).
   sim::SignalFrame frame_{};
@@ -119,7 +147,8 @@ class Gateway::Impl : public WriteListener {
   // Counters readable from any thread.
   std::atomic<long> steps_{0}, late_steps_{0}, requests_{0}, exceptions_{0}, connections_{0},
       refused_{0}, dropped_{0}, safety_events_{0};
-  std::atomic<int> active_{0};
+  std::atomic<int> active_{0}, web_clients_{0};
+  std::atomic<long> web_pushes_{0};
   std::atomic<bool> safe_{false};
   std::atomic<double> sim_time_atomic_{0.0};
   std::atomic<int64_t> run_start_ns_{0}, run_end_ns_{0};
@@ -280,7 +309,8 @@ Gateway::Impl::Impl(GatewayOptions options, std::unique_ptr<sim::PlantInterface>
       tick_(io_),
       linger_(io_),
       sweep_(io_),
-      image_(opt_.map) {
+      image_(opt_.map),
+      push_(io_) {
   if (!plant_) throw std::invalid_argument("gateway: no plant");
   const double dt = plant_->dt_s();
   if (!(dt > 0)) throw std::invalid_argument("gateway: plant step must be > 0");
@@ -318,6 +348,29 @@ Gateway::Impl::Impl(GatewayOptions options, std::unique_ptr<sim::PlantInterface>
   acceptor_.bind(ep);
   acceptor_.listen(asio::socket_base::max_listen_connections);
 
+  if (!opt_.http_listen.empty()) {
+    if (!(opt_.http_rate_hz >= 1.0 && opt_.http_rate_hz <= 100.0)) {
+      throw std::invalid_argument(
+          fmt::format("gateway: http_rate_hz {} outside 1..100", opt_.http_rate_hz));
+    }
+    if (opt_.http_listen.find(':') == std::string::npos) {
+      throw std::invalid_argument(
+          fmt::format("bad web view address \"{}\" (want HOST:PORT)", opt_.http_listen));
+    }
+    auto [host, http_port] = ParseListen(opt_.http_listen);
+    if (host.size() > 2 && host.front() == '[' && host.back() == ']') {
+      host = host.substr(1, host.size() - 2);
+    }
+    WebServerOptions w;
+    w.address = host;
+    w.port = http_port;
+    w.web_root = opt_.web_root;
+    web_ = std::make_unique<WebServer>(io_, std::move(w), this);
+    push_period_ = Seconds(1.0 / opt_.http_rate_hz);
+    if (opt_.http_control) web_controls_ = OperatorControls(opt_.map);
+    events_.SetObserver([this](const EventRecord& e) { web_events_.Add(e); });
+  }
+
   if (!opt_.out_dir.empty()) {
     auto meta = opt_.metadata;
     meta.emplace_back("source", "hils gateway");
@@ -332,8 +385,12 @@ Gateway::Impl::Impl(GatewayOptions options, std::unique_ptr<sim::PlantInterface>
   summary_.metadata["listen"] = fmt::format("{}:{}", opt_.listen_address, port());
   summary_.evaluation_start_s = opt_.evaluation_start_s;
   summary_.lowering = cmd_.lowering_speed_mps > 0;
-  Event("start", fmt::format("listening on {}:{}, clock {}, map {}, step {} s", opt_.listen_address,
-                             port(), summary_.metadata["clock"], opt_.map.file, dt));
+  Event("start",
+        fmt::format("listening on {}:{}, clock {}, map {}, step {} s{}", opt_.listen_address,
+                    port(), summary_.metadata["clock"], opt_.map.file, dt,
+                    web_ ? fmt::format(", web view on port {} ({})", web_->port(),
+                                       opt_.http_control ? "control" : "read-only")
+                         : std::string()));
 }
 
 void Gateway::Impl::Run() {
@@ -347,6 +404,11 @@ void Gateway::Impl::Run() {
   }
   Accept();
   ArmSweep();
+  if (web_) {
+    web_->Start();
+    next_push_ = Clock::now() + push_period_;
+    ArmPush();
+  }
   if (opt_.clock == ClockMode::kRealtime) {
     t0_ = Clock::now();
     next_deadline_ = t0_ + dt_;
@@ -574,6 +636,124 @@ void Gateway::Impl::OnTick() {
   ArmTick();
 }
 
+// Push timer: deadlines t0 + n / rate on the steady clock; after a stall it restarts from now
+// instead of bursting to catch up.
+void Gateway::Impl::ArmPush() {
+  if (!running_) return;
+  push_.expires_at(next_push_);
+  push_.async_wait([this](boost::system::error_code ec) {
+    if (ec || !running_) return;
+    try {
+      Push();
+    } catch (const std::exception& e) {
+      Event("error", fmt::format("web push: {}", e.what()));
+    }
+    next_push_ += push_period_;
+    const auto now = Clock::now();
+    if (next_push_ < now) next_push_ = now + push_period_;
+    ArmPush();
+  });
+}
+
+void Gateway::Impl::Push() {
+  web_clients_ = web_->ws_clients();
+  if (web_clients_ == 0) return;
+  ++web_seq_;
+  ++web_pushes_;
+  web_->Broadcast(WebFrame{std::make_shared<const std::string>(StateHead()), web_events_.end()});
+}
+
+std::string Gateway::Impl::StateHead() {
+  sim::SceneFrame scene;
+  const bool have_scene = plant_->SampleScene(&scene);
+  WebStatus status;
+  status.modbus_clients = active_;
+  status.web_clients = web_ ? web_->ws_clients() : 0;
+  status.safe_state = safe_;
+  status.plant_status = static_cast<uint32_t>(sim::At(frame_, Signal::kPlantStatus));
+  return BuildStateHead(web_seq_, steps_, frame_, have_scene ? &scene : nullptr, image_, status);
+}
+
+std::string Gateway::Impl::StateJson() {
+  return StateHead() + web_events_.Json(0, web_events_.end()) + "}";
+}
+
+std::string Gateway::Impl::InfoJson() {
+  WebInfo info;
+  for (const auto& [k, v] : opt_.metadata) {
+    if (k == "scenario") info.scenario = v;
+  }
+  info.clock = opt_.clock == ClockMode::kRealtime ? "realtime" : "lockstep";
+  info.step_s = plant_->dt_s();
+  info.modbus = fmt::format("{}:{}", opt_.listen_address, port());
+  info.push_hz = opt_.http_rate_hz;
+  info.control = opt_.http_control;
+  info.scene = plant_->scene_info();
+  info.map = &image_.map();
+  info.controls = web_controls_;
+  return BuildInfoJson(info);
+}
+
+std::string Gateway::Impl::OnMessage(std::string_view text, const std::string& peer,
+                                     bool same_origin) {
+  std::string parse_error;
+  const auto msg = ParseJson(text, &parse_error);
+  std::string id = "null";
+  if (msg) {
+    if (const JsonValue* v = msg->Get("id")) {
+      if (v->is_number()) id = JsonNumber(v->number);
+      if (v->is_string()) id = config::JsonQuote(v->string);
+    }
+  }
+  auto refuse = [&](const std::string& what, const std::string& error) {
+    Event("web-write", fmt::format("{}: {} refused: {}", peer, what, error));
+    return fmt::format(R"({{"type":"ack","id":{},"ok":false,"error":{}}})", id,
+                       config::JsonQuote(error));
+  };
+  if (!msg || !msg->is_object()) {
+    return refuse("message", msg ? "not a JSON object" : "not JSON: " + parse_error);
+  }
+  const JsonValue* type = msg->Get("type");
+  if (!type || !type->is_string() || type->string != "write") {
+    return refuse("message", R"(unknown message type (want {"type": "write", ...}))");
+  }
+  const JsonValue* name_v = msg->Get("name");
+  const std::string name = name_v && name_v->is_string() ? name_v->string : "";
+  const JsonValue* value_v = msg->Get("value");
+  // null stands for NaN (JSON has none), so it meets the same check as a NaN on Modbus.
+  const double value =
+      value_v && value_v->is_number() ? value_v->number : std::numeric_limits<double>::quiet_NaN();
+  const std::string what =
+      fmt::format("{} = {}", name.empty() ? "?" : name,
+                  value_v && value_v->is_number() ? JsonNumber(value) : "null");
+  if (!opt_.http_control)
+    return refuse(what, "read-only view (start the gateway with --http-control)");
+  if (!same_origin) return refuse(what, "write from a page of another site");
+  if (!value_v || !(value_v->is_number() || value_v->is_null())) {
+    return refuse(what, "\"value\" must be a number");
+  }
+  int entry = -1;
+  std::string allowed;
+  for (int e : web_controls_) {
+    const auto& re = image_.map().entries[e];
+    if (re.name == name) entry = e;
+    allowed += (allowed.empty() ? "" : ", ") + re.name;
+  }
+  if (entry < 0) {
+    return refuse(what, fmt::format("\"{}\" is not an operator control (allowed: {})", name,
+                                    allowed.empty() ? "none in this map" : allowed));
+  }
+  std::string reason;
+  const Exception exc = image_.WriteEdge(entry, value, &reason);
+  if (exc != Exception::kNone) {
+    return refuse(what, fmt::format("exception {:02X}: {}", static_cast<int>(exc), reason));
+  }
+  OnWrite(image_.touched());
+  Event("web-write",
+        fmt::format("{}: {} {} accepted", peer, what, image_.map().entries[entry].unit));
+  return fmt::format(R"({{"type":"ack","id":{},"ok":true}})", id);
+}
+
 void Gateway::Impl::Shutdown(const std::string& why) {
   if (!running_) return;
   running_ = false;
@@ -583,6 +763,8 @@ void Gateway::Impl::Shutdown(const std::string& why) {
   tick_.cancel();
   linger_.cancel();
   sweep_.cancel();
+  push_.cancel();
+  if (web_) web_->Stop();
   if (signals_) signals_->cancel(ec);
   auto sessions = sessions_;  // Close() edits the list
   for (auto& s : sessions) s->Close("gateway stopping", false);
@@ -643,6 +825,12 @@ GatewayStats Gateway::Impl::Stats() const {
   s.active_clients = active_;
   s.safety_events = safety_events_;
   s.safe_state = safe_;
+  s.web_clients = web_clients_;
+  s.web_pushes = web_pushes_;
+  if (web_) {
+    s.web_frames_sent = web_->frames_sent();
+    s.web_frames_dropped = web_->frames_dropped();
+  }
   std::vector<double> lat;
   {
     std::lock_guard lock(latency_mutex_);
@@ -665,6 +853,7 @@ GatewayStats Gateway::Impl::Stats() const {
 Gateway::Gateway(GatewayOptions options, std::unique_ptr<sim::PlantInterface> plant)
     : impl_(std::make_unique<Impl>(std::move(options), std::move(plant))) {
   port_ = impl_->port();
+  http_port_ = impl_->http_port();
 }
 
 Gateway::~Gateway() = default;

@@ -17,6 +17,11 @@
 //   std::thread t([&] { gw.Run(); });   // returns when Stop() is called or duration_s is reached
 //   ... connect to 127.0.0.1:gw.port() ...
 //   gw.Stop(); t.join();  const auto s = gw.stats();
+//
+// Web view (http_listen set): an HTTP/WebSocket server (gateway/web_server.h) on the same loop;
+// a push timer at http_rate_hz builds one state message from the current plant step and hands
+// it to every web client. Web writes (http_control) go through the register image's Modbus
+// write checks and the same write listener as a Modbus write.
 #pragma once
 
 #include <atomic>
@@ -51,6 +56,12 @@ struct GatewayOptions {
   double evaluation_start_s = 0.0;   // KPI window start (summary.json)
   std::vector<std::pair<std::string, std::string>> metadata;  // scenario name, seed, ...
   bool handle_signals = false;  // SIGINT/SIGTERM stop the loop cleanly (the CLI)
+
+  // Live web view (docs/web_view.md), served on the same event loop.
+  std::string http_listen;     // "HOST:PORT" (port 0 = ephemeral); empty = no web view
+  bool http_control = false;   // web clients may write the operator controls
+  double http_rate_hz = 25.0;  // state pushes per second, 1..100 (20 or more for a smooth view)
+  std::string web_root;        // built front end (index.html); missing = built-in page
 };
 
 struct LatencyStats {
@@ -72,6 +83,10 @@ struct GatewayStats {
   long safety_events = 0;  // safe-state entries
   bool safe_state = false;
   LatencyStats loop_latency;
+  int web_clients = 0;          // open WebSocket clients
+  long web_pushes = 0;          // state messages built (one per push with clients)
+  long web_frames_sent = 0;     // state messages written, summed over clients
+  long web_frames_dropped = 0;  // replaced by a newer one before a slow client took it
 };
 
 class Gateway {
@@ -90,6 +105,8 @@ class Gateway {
   void Stop();
   /// The bound port (useful with port 0).
   uint16_t port() const { return port_; }
+  /// The bound web view port; 0 without http_listen.
+  uint16_t http_port() const { return http_port_; }
   /// Thread-safe snapshot of the counters.
   GatewayStats stats() const;
 
@@ -97,6 +114,7 @@ class Gateway {
   class Impl;
   std::unique_ptr<Impl> impl_;
   uint16_t port_ = 0;
+  uint16_t http_port_ = 0;
 };
 
 /// Parses "HOST:PORT" or "HOST" (port 1502). Throws std::invalid_argument.

@@ -1,5 +1,6 @@
 #include "gateway/register_image.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -155,6 +156,48 @@ Exception RegisterImage::WriteHoldingRegisters(int addr, int n, const uint8_t* b
   }
   std::memcpy(&regs_[Slot(Table::kHoldingRegister)][addr], scratch_.data(), n * sizeof(uint16_t));
   return Exception::kNone;
+}
+
+Exception RegisterImage::WriteEdge(int entry, double edge, std::string* reason) {
+  touched_.clear();
+  const RegisterEntry& e = map_.entries[entry];
+  if (e.memory || (e.table != Table::kCoil && e.table != Table::kHoldingRegister)) {
+    *reason =
+        fmt::format("{} ({} {}) is not writable", e.name, config::TableName(e.table), e.address);
+    return Exception::kIllegalDataAddress;
+  }
+  if (!std::isfinite(edge)) {
+    *reason = fmt::format("{} = {} is not a finite number", e.name, edge);
+    return Exception::kIllegalDataValue;
+  }
+  if (IsBits(e.table)) {
+    if (edge != 0.0 && edge != 1.0) {
+      *reason = fmt::format("{} = {} is not 0 or 1", e.name, edge);
+      return Exception::kIllegalDataValue;
+    }
+    const uint8_t bit = edge != 0.0 ? 1 : 0;
+    return WriteCoils(e.address, 1, &bit, reason);
+  }
+  const auto [lo, hi] = config::EdgeRange(e);
+  if (edge < lo || edge > hi) {
+    *reason = fmt::format("{} = {} {} is outside what {} can hold [{}, {}]", e.name, edge, e.unit,
+                          config::TypeName(e.type), lo, hi);
+    return Exception::kIllegalDataValue;
+  }
+  if (e.type != config::DataType::kReal && e.type != config::DataType::kLreal) {
+    const double raw = (edge - e.offset) / e.scale;
+    if (std::abs(raw - std::round(raw)) > 1e-9 * std::max(1.0, std::abs(raw))) {
+      *reason = fmt::format("{} = {} {} is not a whole number of steps of {}", e.name, edge, e.unit,
+                            e.scale);
+      return Exception::kIllegalDataValue;
+    }
+  }
+  std::array<uint16_t, 4> words{};  // widest value: LREAL
+  const int n = std::min(e.Width(), static_cast<int>(words.size()));
+  config::EncodeEdge(e, edge, std::span<uint16_t>(words.data(), n));
+  std::array<uint8_t, 8> be{};
+  for (int i = 0; i < n; ++i) PutBe16(words[i], &be[2 * i]);
+  return WriteHoldingRegisters(e.address, n, be.data(), reason);
 }
 
 void RegisterImage::Publish(const sim::SignalFrame& frame) {

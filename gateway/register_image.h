@@ -38,6 +38,12 @@ class RegisterImage {
   /// a multi-register value; 03: decoded value outside min/max (or NaN). All or nothing.
   Exception WriteHoldingRegisters(int addr, int n, const uint8_t* be_words, std::string* reason);
 
+  /// Writes one value entry from a value in its edge unit (e.g. 190.0 m), encoded with the
+  /// map's codec and applied through WriteHoldingRegisters / WriteCoils, so every Modbus check
+  /// holds. Also 03 for a non-finite value, one the type cannot hold, a bit other than 0/1, or
+  /// (integer types) one between two raw steps; 02 for input tables and memory blocks.
+  Exception WriteEdge(int entry, double edge, std::string* reason);
+
   /// Entries the last successful write touched (indices into map().entries).
   const std::vector<int>& touched() const { return touched_; }
 

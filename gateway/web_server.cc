@@ -1,0 +1,638 @@
+#include "gateway/web_server.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <utility>  // before Asio: Boost 1.74 awaitable.hpp uses std::exchange
+#include <vector>
+
+#include <fmt/format.h>
+#include <boost/asio.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
+
+namespace hils::gateway {
+
+namespace asio = boost::asio;
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace websocket = beast::websocket;
+namespace fs = std::filesystem;
+using tcp = asio::ip::tcp;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+constexpr size_t kMaxRequestBody = 64 * 1024;
+constexpr size_t kMaxRequestHeader = 16 * 1024;
+constexpr size_t kMaxWsMessage = 64 * 1024;
+constexpr size_t kMaxQueuedReplies = 64;
+constexpr const char* kServerName = "hils-gateway";
+
+std::chrono::nanoseconds Seconds(double s) {
+  return std::chrono::nanoseconds(static_cast<int64_t>(s * 1e9));
+}
+
+std::string Lower(std::string_view s) {
+  std::string out(s);
+  std::transform(out.begin(), out.end(), out.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return out;
+}
+
+std::string_view ContentType(const fs::path& p) {
+  const std::string ext = Lower(p.extension().string());
+  if (ext == ".html" || ext == ".htm") return "text/html; charset=utf-8";
+  if (ext == ".js" || ext == ".mjs") return "text/javascript; charset=utf-8";
+  if (ext == ".css") return "text/css; charset=utf-8";
+  if (ext == ".json" || ext == ".map") return "application/json";
+  if (ext == ".svg") return "image/svg+xml";
+  if (ext == ".png") return "image/png";
+  if (ext == ".jpg" || ext == ".jpeg") return "image/jpeg";
+  if (ext == ".gif") return "image/gif";
+  if (ext == ".webp") return "image/webp";
+  if (ext == ".ico") return "image/x-icon";
+  if (ext == ".wasm") return "application/wasm";
+  if (ext == ".woff") return "font/woff";
+  if (ext == ".woff2") return "font/woff2";
+  if (ext == ".ttf") return "font/ttf";
+  if (ext == ".txt") return "text/plain; charset=utf-8";
+  if (ext == ".glb") return "model/gltf-binary";
+  if (ext == ".gltf") return "model/gltf+json";
+  return "application/octet-stream";
+}
+
+int HexDigit(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+// The path of an origin-form request target, percent-decoded and checked: nullopt (400) for
+// bad escapes, NUL, backslashes, or any "." / ".." segment.
+std::optional<std::string> DecodePath(std::string_view target) {
+  const size_t cut = target.find_first_of("?#");
+  if (cut != std::string_view::npos) target = target.substr(0, cut);
+  if (target.empty() || target[0] != '/') return std::nullopt;
+  std::string out;
+  out.reserve(target.size());
+  for (size_t i = 0; i < target.size(); ++i) {
+    if (target[i] != '%') {
+      out += target[i];
+      continue;
+    }
+    if (i + 2 >= target.size()) return std::nullopt;
+    const int hi = HexDigit(target[i + 1]), lo = HexDigit(target[i + 2]);
+    if (hi < 0 || lo < 0) return std::nullopt;
+    out += static_cast<char>(hi * 16 + lo);
+    i += 2;
+  }
+  if (out.find('\0') != std::string::npos || out.find('\\') != std::string::npos) {
+    return std::nullopt;
+  }
+  size_t start = 1;
+  while (start <= out.size()) {
+    size_t end = out.find('/', start);
+    if (end == std::string::npos) end = out.size();
+    const std::string_view seg(out.data() + start, end - start);
+    if (seg == "." || seg == "..") return std::nullopt;
+    start = end + 1;
+  }
+  return out;
+}
+
+// Host part of "host[:port]", "[v6]:port" or a URL "scheme://host[:port][/...]", lower case.
+std::string HostName(std::string_view s) {
+  if (const size_t scheme = s.find("://"); scheme != std::string_view::npos) {
+    s = s.substr(scheme + 3);
+  }
+  s = s.substr(0, s.find('/'));
+  if (!s.empty() && s[0] == '[') return Lower(s.substr(0, s.find(']') + 1));
+  return Lower(s.substr(0, s.find(':')));
+}
+
+bool IsLoopbackName(const std::string& h) {
+  return h == "localhost" || h == "127.0.0.1" || h == "[::1]";
+}
+
+// False when a browser says the page opening the socket came from another site than the one
+// it connected to (cross-site WebSocket use); requests without Origin (tools) pass.
+bool SameOrigin(const http::request<http::string_body>& req) {
+  const auto origin = req.find(http::field::origin);
+  if (origin == req.end()) return true;
+  const std::string o = HostName(std::string_view(origin->value().data(), origin->value().size()));
+  const auto host = req.find(http::field::host);
+  const std::string h =
+      host == req.end() ? ""
+                        : HostName(std::string_view(host->value().data(), host->value().size()));
+  return (!o.empty() && o == h) || IsLoopbackName(o);
+}
+
+std::string BuiltInPage(const std::string& web_root) {
+  return fmt::format(R"(<!doctype html>
+<html lang="en"><head><meta charset="utf-8"><title>hils gateway - web view</title>
+<style>body{{font-family:sans-serif;max-width:40em;margin:3em auto;line-height:1.5}}
+code{{background:#eee;padding:0 .2em}}</style></head>
+<body><h1>hils gateway</h1>
+<p>The gateway is running, but the web front end is not built: <code>{}/index.html</code> is
+missing. Build it (web/, see docs/web_view.md) or start the gateway with
+<code>--web-root DIR</code>.</p>
+<p>The JSON interface works without it: <a href="/api/info">/api/info</a>,
+<a href="/api/state">/api/state</a>, and state pushes on the WebSocket <code>/ws</code>.</p>
+</body></html>
+)",
+                     web_root.empty() ? std::string("(no --web-root)") : web_root);
+}
+
+struct Reply {
+  http::status status = http::status::ok;
+  std::string content_type = "text/plain; charset=utf-8";
+  std::string body;
+  std::string cache_control;
+  bool allow_header = false;
+};
+
+Reply Error(http::status s, std::string text) {
+  Reply r;
+  r.status = s;
+  r.body = std::move(text) + "\n";
+  r.cache_control = "no-store";
+  return r;
+}
+
+}  // namespace
+
+class WebServer::Impl : public std::enable_shared_from_this<WebServer::Impl> {
+ public:
+  class HttpSession;
+  class WsSession;
+
+  Impl(asio::io_context& io, WebServerOptions options, WebBackend* backend)
+      : io_(io), opt_(std::move(options)), backend_(backend), acceptor_(io) {
+    try {
+      const tcp::endpoint ep(asio::ip::make_address(opt_.address), opt_.port);
+      acceptor_.open(ep.protocol());
+      acceptor_.set_option(tcp::acceptor::reuse_address(true));
+      acceptor_.bind(ep);
+      acceptor_.listen(asio::socket_base::max_listen_connections);
+      port_ = acceptor_.local_endpoint().port();
+    } catch (const boost::system::system_error& e) {
+      throw std::runtime_error(fmt::format("cannot listen for HTTP on {}:{}: {}", opt_.address,
+                                           opt_.port, e.code().message()));
+    }
+    if (!opt_.web_root.empty()) {
+      std::error_code ec;
+      root_ = fs::weakly_canonical(fs::absolute(opt_.web_root), ec);
+      if (ec) root_ = fs::path(opt_.web_root);
+    }
+  }
+
+  void Start() {
+    running_ = true;
+    Accept();
+  }
+  /// `notify` false: no events (the backend may be going away).
+  void Stop(bool notify = true);
+  uint16_t port() const { return port_; }
+  bool has_front_end() const {
+    std::error_code ec;
+    return !root_.empty() && fs::is_regular_file(root_ / "index.html", ec);
+  }
+  int ws_clients() const;
+  void Broadcast(const WebFrame& frame);
+  std::atomic<long> frames_dropped_{0}, frames_sent_{0};
+
+  // Used by the sessions.
+  Reply Route(const http::request<http::string_body>& req);
+  bool running() const { return running_; }
+  const WebServerOptions& opt() const { return opt_; }
+  WebBackend* backend() const { return backend_; }
+  bool AdmitWs() const { return static_cast<int>(ws_.size()) < opt_.max_ws_clients; }
+  void AddWs(std::shared_ptr<WsSession> s) { ws_.push_back(std::move(s)); }
+  void RemoveWs(const WsSession* s) {
+    ws_.erase(std::remove_if(ws_.begin(), ws_.end(), [s](const auto& p) { return p.get() == s; }),
+              ws_.end());
+  }
+  void Event(std::string_view kind, const std::string& message) {
+    if (!notify_) return;
+    try {
+      backend_->OnEvent(kind, message);
+    } catch (...) {
+    }
+  }
+
+ private:
+  void Accept();
+  Reply Static(const std::string& path);
+
+  asio::io_context& io_;
+  WebServerOptions opt_;
+  WebBackend* backend_;
+  tcp::acceptor acceptor_;
+  uint16_t port_ = 0;
+  fs::path root_;
+  bool running_ = false;
+  bool notify_ = true;
+  std::vector<std::shared_ptr<WsSession>> ws_;    // open and handshaking WebSocket clients
+  std::vector<std::weak_ptr<HttpSession>> http_;  // live HTTP connections
+};
+
+// One HTTP/1.1 connection: requests in sequence (keep-alive), until an upgrade on /ws hands
+// the socket to a WsSession.
+class WebServer::Impl::HttpSession : public std::enable_shared_from_this<HttpSession> {
+ public:
+  HttpSession(std::shared_ptr<Impl> srv, tcp::socket socket, std::string peer)
+      : srv_(std::move(srv)), stream_(std::move(socket)), peer_(std::move(peer)) {}
+
+  void Run() { Read(); }
+  void Close() {
+    beast::error_code ec;
+    stream_.socket().shutdown(tcp::socket::shutdown_both, ec);
+    stream_.socket().close(ec);
+  }
+
+ private:
+  void Read() {
+    if (!srv_->running()) return;
+    parser_.emplace();
+    parser_->body_limit(kMaxRequestBody);
+    parser_->header_limit(kMaxRequestHeader);
+    stream_.expires_after(Seconds(srv_->opt().http_timeout_s));
+    http::async_read(stream_, buffer_, *parser_,
+                     [self = shared_from_this()](beast::error_code ec, size_t) {
+                       try {
+                         self->OnRead(ec);
+                       } catch (const std::exception&) {
+                         self->Close();
+                       }
+                     });
+  }
+
+  void OnRead(beast::error_code ec);
+
+  template <class Body>
+  void Send(http::response<Body>&& msg) {
+    auto sp = std::make_shared<http::response<Body>>(std::move(msg));
+    res_ = sp;
+    const bool close = sp->need_eof();
+    stream_.expires_after(Seconds(srv_->opt().http_timeout_s));
+    http::async_write(stream_, *sp,
+                      [self = shared_from_this(), close](beast::error_code ec, size_t) {
+                        self->res_.reset();
+                        if (ec || close) {
+                          self->Close();
+                          return;
+                        }
+                        self->Read();
+                      });
+  }
+
+  void SendReply(const Reply& r, bool head, unsigned version, bool keep_alive) {
+    auto fill = [&](auto& res) {
+      res.set(http::field::server, kServerName);
+      res.set(http::field::content_type, r.content_type);
+      res.set("X-Content-Type-Options", "nosniff");
+      if (!r.cache_control.empty()) res.set(http::field::cache_control, r.cache_control);
+      if (r.allow_header) res.set(http::field::allow, "GET, HEAD");
+      res.keep_alive(keep_alive);
+    };
+    if (head) {
+      http::response<http::empty_body> res{r.status, version};
+      fill(res);
+      res.content_length(r.body.size());
+      Send(std::move(res));
+    } else {
+      http::response<http::string_body> res{r.status, version};
+      fill(res);
+      res.body() = r.body;
+      res.prepare_payload();
+      Send(std::move(res));
+    }
+  }
+
+  std::shared_ptr<Impl> srv_;
+  beast::tcp_stream stream_;
+  std::string peer_;
+  beast::flat_buffer buffer_;
+  std::optional<http::request_parser<http::string_body>> parser_;
+  std::shared_ptr<void> res_;
+};
+
+// One WebSocket client: a read loop for control messages, and a writer that sends queued
+// replies first, then the latest state frame.
+class WebServer::Impl::WsSession : public std::enable_shared_from_this<WsSession> {
+ public:
+  WsSession(std::shared_ptr<Impl> srv, tcp::socket socket, std::string peer, bool same_origin)
+      : srv_(std::move(srv)),
+        ws_(std::move(socket)),
+        peer_(std::move(peer)),
+        same_origin_(same_origin) {}
+
+  void Start(const http::request<http::string_body>& req) {
+    if (srv_->opt().ws_send_buffer_bytes > 0) {
+      beast::error_code ec;
+      beast::get_lowest_layer(ws_).socket().set_option(
+          asio::socket_base::send_buffer_size(srv_->opt().ws_send_buffer_bytes), ec);
+    }
+    websocket::stream_base::timeout t{};
+    t.handshake_timeout = Seconds(10.0);
+    t.idle_timeout = Seconds(srv_->opt().idle_timeout_s);
+    t.keep_alive_pings = true;
+    ws_.set_option(t);
+    ws_.set_option(websocket::stream_base::decorator(
+        [](websocket::response_type& res) { res.set(http::field::server, kServerName); }));
+    ws_.read_message_max(kMaxWsMessage);
+    ws_.async_accept(req, [self = shared_from_this()](beast::error_code ec) {
+      if (self->closed_) return;
+      if (ec) {
+        self->Close(fmt::format("handshake: {}", ec.message()));
+        return;
+      }
+      self->accepted_ = true;
+      self->srv_->Event("web-connect", fmt::format("{} (WebSocket, {} open)", self->peer_,
+                                                   self->srv_->ws_clients()));
+      self->Read();
+      self->Write();
+    });
+  }
+
+  bool open() const { return accepted_ && !closed_; }
+
+  void Push(const WebFrame& frame) {
+    if (!open()) return;
+    if (writing_ && Clock::now() - write_started_ > Seconds(srv_->opt().write_timeout_s)) {
+      Close(fmt::format("not reading: one frame pending for more than {} s",
+                        srv_->opt().write_timeout_s));
+      return;
+    }
+    if (pending_.head) ++srv_->frames_dropped_;
+    pending_ = frame;
+    Write();
+  }
+
+  void Close(const std::string& why) {
+    if (closed_) return;
+    closed_ = true;
+    auto self = shared_from_this();  // RemoveWs may drop the server's reference
+    beast::error_code ec;
+    beast::get_lowest_layer(ws_).socket().shutdown(tcp::socket::shutdown_both, ec);
+    beast::get_lowest_layer(ws_).socket().close(ec);
+    srv_->RemoveWs(this);
+    if (accepted_) srv_->Event("web-disconnect", fmt::format("{}: {}", peer_, why));
+  }
+
+ private:
+  void Read() {
+    ws_.async_read(rbuf_, [self = shared_from_this()](beast::error_code ec, size_t) {
+      try {
+        self->OnRead(ec);
+      } catch (const std::exception& e) {
+        self->Close(fmt::format("internal error: {}", e.what()));
+      }
+    });
+  }
+
+  void OnRead(beast::error_code ec) {
+    if (closed_) return;
+    if (ec) {
+      Close(ec == websocket::error::closed ? "closed by client"
+            : ec == beast::error::timeout  ? "no answer to pings (timeout)"
+                                           : ec.message());
+      return;
+    }
+    if (ws_.got_text()) {
+      const std::string text = beast::buffers_to_string(rbuf_.data());
+      std::string reply = srv_->backend()->OnMessage(text, peer_, same_origin_);
+      if (!reply.empty()) {
+        if (replies_.size() >= kMaxQueuedReplies) {
+          Close("too many replies waiting (client not reading)");
+          return;
+        }
+        replies_.push_back(std::move(reply));
+      }
+    }
+    rbuf_.consume(rbuf_.size());
+    Write();
+    if (!closed_) Read();
+  }
+
+  void Write() {
+    if (writing_ || !open()) return;
+    bool state = false;
+    if (!replies_.empty()) {
+      out_ = std::move(replies_.front());
+      replies_.pop_front();
+    } else if (pending_.head) {
+      out_ = *pending_.head;
+      out_ += srv_->backend()->EventsJson(event_cursor_, pending_.events_end);
+      out_ += '}';
+      event_cursor_ = pending_.events_end;
+      pending_ = WebFrame{};
+      state = true;
+    } else {
+      return;
+    }
+    writing_ = true;
+    write_started_ = Clock::now();
+    ws_.text(true);
+    ws_.async_write(asio::buffer(out_),
+                    [self = shared_from_this(), state](beast::error_code ec, size_t) {
+                      self->writing_ = false;
+                      if (self->closed_) return;
+                      if (ec) {
+                        self->Close(ec.message());
+                        return;
+                      }
+                      if (state) ++self->srv_->frames_sent_;
+                      self->Write();
+                    });
+  }
+
+  std::shared_ptr<Impl> srv_;
+  websocket::stream<beast::tcp_stream> ws_;
+  std::string peer_;
+  bool same_origin_;
+  beast::flat_buffer rbuf_;
+  std::deque<std::string> replies_;
+  WebFrame pending_;  // latest state frame not yet sent (head null = none)
+  std::string out_;   // the message being written
+  uint64_t event_cursor_ = 0;
+  bool accepted_ = false, writing_ = false, closed_ = false;
+  Clock::time_point write_started_;
+};
+
+void WebServer::Impl::HttpSession::OnRead(beast::error_code ec) {
+  if (!srv_->running()) return;
+  if (ec == http::error::end_of_stream || ec == beast::error::timeout ||
+      ec == asio::error::operation_aborted) {
+    Close();
+    return;
+  }
+  if (ec) {
+    if (ec.category() == http::make_error_code(http::error::bad_method).category()) {
+      const auto status = ec == http::error::body_limit ? http::status::payload_too_large
+                          : ec == http::error::header_limit
+                              ? http::status::request_header_fields_too_large
+                              : http::status::bad_request;
+      SendReply(Error(status, fmt::format("bad request: {}", ec.message())), false, 11, false);
+      return;
+    }
+    Close();
+    return;
+  }
+  http::request<http::string_body> req = parser_->release();
+  const bool head = req.method() == http::verb::head;
+  if (websocket::is_upgrade(req)) {
+    const auto path = DecodePath(std::string_view(req.target().data(), req.target().size()));
+    if (!path || *path != "/ws") {
+      SendReply(Error(http::status::not_found, "WebSocket endpoint is /ws"), false, req.version(),
+                false);
+      return;
+    }
+    if (!srv_->AdmitWs()) {
+      srv_->Event("web-refused", fmt::format("{}: {} web clients already connected (max)", peer_,
+                                             srv_->opt().max_ws_clients));
+      SendReply(
+          Error(http::status::service_unavailable,
+                fmt::format("{} web clients already connected (max)", srv_->opt().max_ws_clients)),
+          false, req.version(), false);
+      return;
+    }
+    auto ws = std::make_shared<WsSession>(srv_, stream_.release_socket(), peer_, SameOrigin(req));
+    srv_->AddWs(ws);
+    ws->Start(req);
+    return;
+  }
+  SendReply(srv_->Route(req), head, req.version(), req.keep_alive());
+}
+
+void WebServer::Impl::Accept() {
+  acceptor_.async_accept([self = shared_from_this()](beast::error_code ec, tcp::socket socket) {
+    if (!self->running_) return;
+    if (ec) {
+      if (ec != asio::error::operation_aborted) self->Accept();
+      return;
+    }
+    try {
+      beast::error_code e2;
+      const auto remote = socket.remote_endpoint(e2);
+      const std::string peer =
+          e2 ? std::string("?") : fmt::format("{}:{}", remote.address().to_string(), remote.port());
+      auto& sessions = self->http_;
+      sessions.erase(std::remove_if(sessions.begin(), sessions.end(),
+                                    [](const auto& w) { return w.expired(); }),
+                     sessions.end());
+      if (static_cast<int>(sessions.size()) >= self->opt_.max_http_sessions) {
+        self->Event("web-refused", fmt::format("{}: {} HTTP connections already open (max)", peer,
+                                               self->opt_.max_http_sessions));
+        socket.close(e2);
+      } else {
+        socket.set_option(tcp::no_delay(true), e2);
+        auto s = std::make_shared<HttpSession>(self, std::move(socket), peer);
+        sessions.push_back(s);
+        s->Run();
+      }
+    } catch (const std::exception& e) {
+      self->Event("error", fmt::format("web accept: {}", e.what()));
+    }
+    self->Accept();
+  });
+}
+
+void WebServer::Impl::Stop(bool notify) {
+  notify_ = notify && notify_;
+  if (!running_ && !acceptor_.is_open()) return;
+  running_ = false;
+  beast::error_code ec;
+  acceptor_.close(ec);
+  auto ws = ws_;  // Close() edits the list
+  for (auto& s : ws) s->Close("gateway stopping");
+  ws_.clear();
+  for (auto& w : http_) {
+    if (auto s = w.lock()) s->Close();
+  }
+  http_.clear();
+}
+
+int WebServer::Impl::ws_clients() const {
+  return static_cast<int>(
+      std::count_if(ws_.begin(), ws_.end(), [](const auto& s) { return s->open(); }));
+}
+
+void WebServer::Impl::Broadcast(const WebFrame& frame) {
+  auto ws = ws_;  // Push() may close (and remove) a client
+  for (auto& s : ws) s->Push(frame);
+}
+
+Reply WebServer::Impl::Route(const http::request<http::string_body>& req) {
+  if (req.method() != http::verb::get && req.method() != http::verb::head) {
+    Reply r = Error(http::status::method_not_allowed, "only GET and HEAD");
+    r.allow_header = true;
+    return r;
+  }
+  const auto path = DecodePath(std::string_view(req.target().data(), req.target().size()));
+  if (!path) return Error(http::status::bad_request, "bad path");
+  if (*path == "/api/info" || *path == "/api/state") {
+    Reply r;
+    r.content_type = "application/json";
+    r.cache_control = "no-store";
+    r.body = *path == "/api/info" ? backend_->InfoJson() : backend_->StateJson();
+    return r;
+  }
+  if (*path == "/ws") return Error(http::status::bad_request, "WebSocket upgrade required");
+  if (path->rfind("/api/", 0) == 0) return Error(http::status::not_found, "no such API");
+  return Static(*path);
+}
+
+Reply WebServer::Impl::Static(const std::string& path) {
+  if (!has_front_end()) {
+    if (path != "/" && path != "/index.html") {
+      return Error(http::status::not_found, "not found (front end not built)");
+    }
+    Reply r;
+    r.content_type = "text/html; charset=utf-8";
+    r.cache_control = "no-cache";
+    r.body = BuiltInPage(opt_.web_root);
+    return r;
+  }
+  std::string rel = path.substr(1);
+  if (rel.empty() || rel.back() == '/') rel += "index.html";
+  std::error_code ec;
+  const fs::path full = fs::weakly_canonical(root_ / rel, ec);
+  if (ec) return Error(http::status::not_found, "not found");
+  // Stay inside the root even through symlinks.
+  auto [r_end, f_it] = std::mismatch(root_.begin(), root_.end(), full.begin(), full.end());
+  if (r_end != root_.end()) return Error(http::status::not_found, "not found");
+  if (!fs::is_regular_file(full, ec)) return Error(http::status::not_found, "not found");
+  std::ifstream in(full, std::ios::binary);
+  if (!in) return Error(http::status::not_found, "not found");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  Reply r;
+  r.content_type = std::string(ContentType(full));
+  r.body = std::move(ss).str();
+  r.cache_control = full.extension() == ".html" ? "no-cache" : "";
+  return r;
+}
+
+WebServer::WebServer(asio::io_context& io, WebServerOptions options, WebBackend* backend)
+    : impl_(std::make_shared<Impl>(io, std::move(options), backend)) {}
+WebServer::~WebServer() { impl_->Stop(false); }
+void WebServer::Start() { impl_->Start(); }
+void WebServer::Stop() { impl_->Stop(); }
+uint16_t WebServer::port() const { return impl_->port(); }
+bool WebServer::has_front_end() const { return impl_->has_front_end(); }
+int WebServer::ws_clients() const { return impl_->ws_clients(); }
+void WebServer::Broadcast(const WebFrame& frame) { impl_->Broadcast(frame); }
+long WebServer::frames_dropped() const { return impl_->frames_dropped_; }
+long WebServer::frames_sent() const { return impl_->frames_sent_; }
+
+}  // namespace hils::gateway

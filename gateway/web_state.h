@@ -1,0 +1,81 @@
+// JSON of the live web view (docs/web_view.md): /api/info, state messages, the ring of recent
+// events, and which register entries the operator may write from a browser.
+//
+// A state message is built in two parts so one push serves every client: the head (everything
+// up to `"events":`, built once per push from one plant step) and the events array, which
+// depends on what each client has already seen (WebEventRing::Json(from, to)).
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <string>
+#include <vector>
+
+#include "config/loader/register_map.h"
+#include "gateway/event_log.h"
+#include "gateway/register_image.h"
+#include "sim/scene.h"
+#include "sim/signals.h"
+
+namespace hils::gateway {
+
+/// Events a new client gets (and the ring keeps).
+inline constexpr size_t kWebEventBacklog = 50;
+
+/// A JSON number: shortest text that reads back to the same double; null for NaN and inf.
+std::string JsonNumber(double v);
+
+/// The last kWebEventBacklog events, each already rendered as a JSON object, numbered from 0.
+class WebEventRing {
+ public:
+  void Add(const EventRecord& e);
+  /// Number of events added so far (the next event's number).
+  uint64_t end() const { return end_; }
+  /// JSON array of events [from, to) still kept (older ones are gone).
+  std::string Json(uint64_t from, uint64_t to) const;
+
+ private:
+  std::deque<std::string> items_;  // events [end_ - items_.size(), end_)
+  uint64_t end_ = 0;
+};
+
+/// Entries a web client may write (indices into map.entries, map order): the operator's
+/// set-points - RW value entries bound to target_depth, lowering_speed or ahc_mode - and RW
+/// value coils (e.g. a brake). Never the PLC's own outputs (valve_cmd, plc_heartbeat,
+/// sample_id_echo, step_request) nor memory blocks.
+std::vector<int> OperatorControls(const config::RegisterMap& map);
+
+/// Fixed facts for GET /api/info.
+struct WebInfo {
+  std::string scenario;
+  std::string clock;  // "realtime" | "lockstep"
+  double step_s = 0.0;
+  std::string modbus;  // "HOST:PORT"
+  double push_hz = 0.0;
+  bool control = false;
+  const sim::SceneInfo* scene = nullptr;  // null: "scene": null
+  const config::RegisterMap* map = nullptr;
+  std::vector<int> controls;  // listed in "controls" (empty without --http-control)
+};
+std::string BuildInfoJson(const WebInfo& info);
+
+/// Counters shown in a state message's "status".
+struct WebStatus {
+  int modbus_clients = 0;
+  int web_clients = 0;
+  bool safe_state = false;
+  uint32_t plant_status = 0;
+};
+
+/// The head of a state message, ending in `"events":` (append an events array and "}").
+/// `registers`: one per value entry of the image's map (memory blocks left out), with the words
+/// exactly as a Modbus read of the entry returns them.
+std::string BuildStateHead(long seq, long steps, const sim::SignalFrame& frame,
+                           const sim::SceneFrame* scene, const RegisterImage& image,
+                           const WebStatus& status);
+
+/// How the page shows a value of `e`: "0"/"1" for bits, an integer for unscaled integer types,
+/// else three decimals; "NaN"/"inf" spelled out.
+std::string ValueText(const config::RegisterEntry& e, double edge_value);
+
+}  // namespace hils::gateway
