@@ -127,12 +127,14 @@ export class Charts {
     if (!this.dirty || now - this.lastDraw < minMs) return;
     this.lastDraw = now;
     this.dirty = false;
+    // A fixed 60 s window ending at the newest sample (from 0 while the run is younger than that).
     const tEnd = this.t.length ? this.t[this.t.length - 1] : 0;
-    const tStart = Math.max(this.t.length ? this.t[0] : 0, tEnd - WINDOW_S);
+    const tMin = this.t.length && this.t[0] >= 0 ? Math.max(0, tEnd - WINDOW_S) : tEnd - WINDOW_S;
+    const tMax = tMin + WINDOW_S;
     this.plots.forEach(({ plot }, i) => {
       plot.batch(() => {
         plot.setData([this.t, ...this.cols[i]], false);
-        plot.setScale('x', { min: Math.min(tStart, tEnd - WINDOW_S), max: Math.max(tEnd, tStart + 1) });
+        plot.setScale('x', { min: tMin, max: tMax });
       });
     });
   }
