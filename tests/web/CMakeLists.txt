@@ -18,10 +18,11 @@ if(NOT EXISTS ${HILS_CHROMIUM})
   message(STATUS "browser tests: ${HILS_CHROMIUM} not found; they will be skipped")
 endif()
 
-# playwright-core into tests/web/node_modules (gitignored), again only when the lock changes.
+# playwright-core into tests/web/node_modules (gitignored): again when the lock changes or
+# node_modules is gone (npm writes node_modules/.package-lock.json).
 set(stamp ${CMAKE_CURRENT_BINARY_DIR}/npm-ci.stamp)
 add_custom_command(
-  OUTPUT ${stamp}
+  OUTPUT ${stamp} ${CMAKE_CURRENT_SOURCE_DIR}/node_modules/.package-lock.json
   COMMAND ${HILS_NPM} ci --no-audit --no-fund --loglevel=error
   COMMAND ${CMAKE_COMMAND} -E touch ${stamp}
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
