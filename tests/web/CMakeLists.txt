@@ -42,8 +42,9 @@ foreach(t report_page live_view)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.test.mjs)
     add_test(NAME web_${t} COMMAND ${HILS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/${t}.test.mjs
              WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-    # One browser test at a time: on 2 cores two Chromiums would distort the push-rate check.
+    # RUN_SERIAL: software WebGL takes both cores of the 2-core box; beside it neither the
+    # push-rate check here nor the gateway's realtime tests would measure what they mean to.
     set_tests_properties(web_${t} PROPERTIES ENVIRONMENT "${env}" SKIP_RETURN_CODE 77
-                         TIMEOUT 240 LABELS web RESOURCE_LOCK hils_chromium)
+                         TIMEOUT 240 LABELS web RUN_SERIAL TRUE)
   endif()
 endforeach()

@@ -31,10 +31,13 @@ export function fail(why) {
   process.exitCode = 1;
 }
 
-/// Imports playwright-core (or skips), checks chromium and the hils binary.
+/// Imports playwright-core and checks chromium (skips without either); fails without hils.
 export async function requireTools({ hils = true } = {}) {
   if (!fs.existsSync(env.chromium)) skip(`${env.chromium} not installed (apt-get install chromium)`);
-  if (hils && !fs.existsSync(env.hils)) skip(`hils binary not found (HILS_BIN=${env.hils})`);
+  if (hils && !fs.existsSync(env.hils)) {
+    console.error(`FAIL: hils binary not found (HILS_BIN=${env.hils})`);
+    process.exit(1);
+  }
   try {
     return (await import('playwright-core')).chromium;
   } catch (e) {
