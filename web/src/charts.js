@@ -71,7 +71,7 @@ export class Charts {
         height: 170,
         scales,
         axes,
-        legend: { live: true },
+        legend: { live: false },
         cursor: { drag: { x: false, y: false } },
         series: [
           { label: 't' },
