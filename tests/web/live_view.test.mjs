@@ -7,8 +7,8 @@
 //    raw words exactly, values within the shown precision. No operator controls; a write sent
 //    over the page's own WebSocket is refused as read-only. Screenshots: live_view.png
 //    (1280x720), live_view_full.png, live_canvas.png, rov_view.png (the ROV inset).
-// 2. Realtime: >= 20 state messages per second reach the page (WebSocket frames counted by the
-//    browser driver, over 2 s), and the scene moves (vessel pose in the messages and pixels).
+// 2. Realtime: >= 20 state messages per second reach the page (counted in the page over 2 s;
+//    no seq gaps on the wire), and the scene moves (vessel pose in the messages and pixels).
 // 3. --http-control: target depth typed and applied in the page equals a Modbus read
 //    afterwards; an out-of-range value is refused, the page shows the error, the register keeps
 //    its value.
@@ -93,7 +93,8 @@ function halfUnit(text) {
 }
 
 function compareTable(rows, ref) {
-  const problems = [];
+  const problems = Object.keys(rows).filter((n) => !(n in ref))
+    .map((n) => `${n}: a row on the page that is not a register map entry`);
   for (const [name, want] of Object.entries(ref)) {
     const row = rows[name];
     if (!row) {
