@@ -5,10 +5,17 @@ export class EventList {
   constructor(list) {
     this.list = list;
     this.count = 0;
+    this.seen = new Set(); // gateway events already listed (a reconnect re-sends the last 50)
   }
 
   /** ev: {t_s, wall, kind, message}; source 'gateway' or 'page'. */
   add(ev, source = 'gateway') {
+    if (source === 'gateway') {
+      const key = `${ev.t_s}|${ev.wall}|${ev.kind}|${ev.message}`;
+      if (this.seen.has(key)) return;
+      this.seen.add(key);
+      if (this.seen.size > 2000) this.seen = new Set([...this.seen].slice(-1000));
+    }
     const li = document.createElement('li');
     li.dataset.kind = ev.kind || '';
     li.dataset.source = source;

@@ -66,9 +66,10 @@ export class RegisterTable {
       if (row.value.textContent !== text) {
         row.value.textContent = text;
         if (row.last !== null) {
-          row.tr.classList.remove('changed');
-          void row.tr.offsetWidth; // restart the flash
-          row.tr.classList.add('changed');
+          // Restart the flash without a forced layout: alternate two identical animations.
+          row.flip = !row.flip;
+          row.tr.classList.toggle('changed-a', row.flip);
+          row.tr.classList.toggle('changed-b', !row.flip);
         }
       }
       row.value.dataset.value = r.value == null ? '' : String(r.value);
