@@ -180,15 +180,15 @@ Exception RegisterImage::WriteEdge(int entry, double edge, std::string* reason) 
   }
   const auto [lo, hi] = config::EdgeRange(e);
   if (edge < lo || edge > hi) {
-    *reason = fmt::format("{} = {} {} is outside what {} can hold [{}, {}]", e.name, edge, e.unit,
-                          config::TypeName(e.type), lo, hi);
+    *reason = fmt::format("{} = {}{} is outside what {} can hold [{}, {}]", e.name, edge,
+                          e.unit.empty() ? "" : " " + e.unit, config::TypeName(e.type), lo, hi);
     return Exception::kIllegalDataValue;
   }
   if (e.type != config::DataType::kReal && e.type != config::DataType::kLreal) {
     const double raw = (edge - e.offset) / e.scale;
     if (std::abs(raw - std::round(raw)) > 1e-9 * std::max(1.0, std::abs(raw))) {
-      *reason = fmt::format("{} = {} {} is not a whole number of steps of {}", e.name, edge, e.unit,
-                            e.scale);
+      *reason = fmt::format("{} = {}{} is not a whole number of steps of {}", e.name, edge,
+                            e.unit.empty() ? "" : " " + e.unit, e.scale);
       return Exception::kIllegalDataValue;
     }
   }

@@ -178,7 +178,8 @@ class WebServer::Impl : public std::enable_shared_from_this<WebServer::Impl> {
   Impl(asio::io_context& io, WebServerOptions options, WebBackend* backend)
       : io_(io), opt_(std::move(options)), backend_(backend), acceptor_(io) {
     try {
-      const tcp::endpoint ep(asio::ip::make_address(opt_.address), opt_.port);
+      const std::string host = opt_.address == "localhost" ? "127.0.0.1" : opt_.address;
+      const tcp::endpoint ep(asio::ip::make_address(host), opt_.port);
       acceptor_.open(ep.protocol());
       acceptor_.set_option(tcp::acceptor::reuse_address(true));
       acceptor_.bind(ep);
