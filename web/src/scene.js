@@ -96,6 +96,9 @@ void main() {
   }
   gl_FragColor = vec4(col, alpha);
   #include <fog_fragment>
+  // From below, keep the bright surface readable through the water fog (a horizon for the
+  // under-water views).
+  if (!gl_FrontFacing) gl_FragColor.rgb = mix(gl_FragColor.rgb, col, 0.6);
 }
 `;
 
