@@ -71,6 +71,8 @@ async function initScene(info) {
   const msg = $('#scene-message');
   if (!info.scene) {
     view.sceneNull = true;
+    $('#view3d').classList.add('no-scene');
+    $('#scene-help').hidden = true;
     msg.hidden = false;
     msg.textContent = 'This plant has no scene geometry (scene is null): no 3-D view. Charts, registers and events still update.';
     return;
@@ -92,6 +94,7 @@ async function initScene(info) {
     });
   } catch (e) {
     view.webglError = String((e && e.message) || e);
+    $('#scene-help').hidden = true;
     msg.hidden = false;
     msg.textContent = `3-D view unavailable: ${view.webglError}`;
     plantView = null;
