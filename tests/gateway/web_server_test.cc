@@ -729,17 +729,18 @@ TEST(WebServerTest, StalledWebClientDoesNotStallModbusOrOtherWebClients) {
   ASSERT_TRUE(stalled.ok()) << stalled.error();
   WsClient healthy(g.http());
   ASSERT_TRUE(healthy.ok());
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
-
-  Client c(g.port());
-  ASSERT_TRUE(c.connected());
   std::atomic<bool> stop{false};
   std::atomic<int> healthy_msgs{0};
-  std::thread reader([&] {
+  std::thread reader([&] {  // reads all along, so it has no backlog
     while (!stop) {
       if (healthy.ReadType("state", 0.5)) ++healthy_msgs;
     }
   });
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+
+  Client c(g.port());
+  ASSERT_TRUE(c.connected());
+  const int healthy_before = healthy_msgs;
   std::vector<double> ms;
   uint16_t regs[32];
   const auto t0 = Clock::now();
@@ -749,7 +750,8 @@ TEST(WebServerTest, StalledWebClientDoesNotStallModbusOrOtherWebClients) {
     ms.push_back(Ms(Clock::now() - a).count());
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
-  const double healthy_hz = healthy_msgs / std::chrono::duration<double>(Clock::now() - t0).count();
+  const double healthy_hz =
+      (healthy_msgs - healthy_before) / std::chrono::duration<double>(Clock::now() - t0).count();
   stop = true;
   reader.join();
   std::sort(ms.begin(), ms.end());
