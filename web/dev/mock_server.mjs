@@ -103,7 +103,8 @@ function words(type, v) {
 const ops = { target_depth: 197.1, lowering_speed: 0, ahc_mode: 0 };
 const hull = { length_m: 85.25, beam_m: 18, depth_m: 7.4, draft_m: 6.0 };
 // Crane points in the vessel frame: pedestal base, pedestal top, boom foot, knuckle, tip.
-const craneBody = [[-25, -6.5, 1.4], [-25, -6.5, 13.4], [-25, -8.0, 13.4], [-25, -11.8, 35.0], [-25, -17.0, 30.0]];
+// (case 1-3's set-up, as the real plant reports it at rest)
+const craneBody = [[-25, -6.5, 1.4], [-25, -6.5, 13.4], [-25, -8.0, 13.4], [-25, -11.82, 35.07], [-25, -17.29, 20.03]];
 
 function rot([r, p, y], [x0, y0, z0]) {
   // R = Rz(yaw) Ry(pitch) Rx(roll)
