@@ -111,6 +111,12 @@ int RunGateway(const Args& a) {
                s.connections, s.refused_connections, s.dropped_connections, s.safety_events,
                s.loop_latency.p50_ms, s.loop_latency.p99_ms, s.loop_latency.max_ms,
                s.loop_latency.samples);
+  if (!a.http.empty()) {
+    std::fprintf(stderr,
+                 "hils gateway: web view: %ld pushes, %ld state messages sent, %ld skipped by slow "
+                 "clients\n",
+                 s.web_pushes, s.web_frames_sent, s.web_frames_dropped);
+  }
   return 0;
 #endif
 }
