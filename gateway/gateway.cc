@@ -636,8 +636,8 @@ void Gateway::Impl::OnTick() {
   ArmTick();
 }
 
-// Push timer: deadlines t0 + n / rate on the steady clock; after a stall it restarts from now
-// instead of bursting to catch up.
+// Push timer: deadlines t0 + n / rate on the steady clock; deadlines missed in a stall are
+// skipped (no burst of pushes to catch up).
 void Gateway::Impl::ArmPush() {
   if (!running_) return;
   push_.expires_at(next_push_);
@@ -649,8 +649,10 @@ void Gateway::Impl::ArmPush() {
       Event("error", fmt::format("web push: {}", e.what()));
     }
     next_push_ += push_period_;
-    const auto now = Clock::now();
-    if (next_push_ < now) next_push_ = now + push_period_;
+    if (const auto now = Clock::now(); next_push_ < now) {
+      // More than a period behind (a stall): skip the missed deadlines, keep the phase.
+      next_push_ += ((now - next_push_) / push_period_ + 1) * push_period_;
+    }
     ArmPush();
   });
 }
