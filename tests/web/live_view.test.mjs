@@ -275,7 +275,8 @@ async function phaseRealtime(browser, out) {
     if (!(pageRate >= 20)) fail(`the page received only ${pageRate.toFixed(1)} state messages/s (>= 20)`);
     if (!(pushPerPlantS >= 20)) fail(`the gateway pushed ${pushPerPlantS.toFixed(1)} per plant second`);
     if (gaps || seqs.length !== s1.seq - s0.seq + 1) fail(`pushes lost: seq ${seqs.join(',')}`);
-    if (!(plantRate > 0.5 && plantRate < 1.5)) fail(`realtime plant ran at ${plantRate} s per s`);
+    // Wide: the page may start the window behind on a backlog of pushes and end it caught up.
+    if (!(plantRate > 0.5 && plantRate < 2)) fail(`realtime plant ran at ${plantRate} s per s`);
     // The scene moves: vessel pose in the messages and the pixels on the canvas.
     const p0 = s0.vessel, p1 = s1.vessel;
     const dPose = Math.max(...p0.map((x, i) => Math.abs(x - p1[i])));
