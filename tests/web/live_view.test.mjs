@@ -46,6 +46,8 @@ async function startGateway(clock, extra = [], scenario = SCENARIO) {
   const mb = await freePort(), http = await freePort();
   const args = ['gateway', '--scenario', scenario, '--clock', clock, '--listen',
     `127.0.0.1:${mb}`, '--http', `127.0.0.1:${http}`, ...extra];
+  // The bundle under test: the build's (CMake sets HILS_WEB_ROOT), else the gateway's default.
+  if (process.env.HILS_WEB_ROOT) args.push('--web-root', process.env.HILS_WEB_ROOT);
   const gw = start(env.hils, args);
   const base = `http://127.0.0.1:${http}/`;
   try {
