@@ -16,9 +16,7 @@
 #endif
 
 namespace hils::apps {
-namespace {
 
-// The built front end: the build's web/ output (H2's HILS_WEB_ROOT), else build/web in the tree.
 std::string DefaultWebRoot() {
 #ifdef HILS_WEB_ROOT
   return HILS_WEB_ROOT;
@@ -26,6 +24,8 @@ std::string DefaultWebRoot() {
   return std::string(HILS_SOURCE_DIR) + "/build/web";
 #endif
 }
+
+namespace {
 
 std::string ResolvePath(const std::string& path) {
   if (std::filesystem::exists(path) || std::filesystem::path(path).is_absolute()) return path;

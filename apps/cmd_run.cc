@@ -35,6 +35,9 @@ struct RunArgs {
   std::string scenario, controller = "softplc", mode = "ahc", out, program, io, map;
   double cycle_ms = 10.0, duration_s = -1.0;
   bool all = false, quiet = false;
+  std::string http;           // web view of the soft-PLC run, HOST:PORT
+  bool http_control = false;  // operator controls in the web view
+  double pace = -1.0;         // lockstep pacing, x real time; < 0: 1 with --http, else flat out
 };
 
 std::string DefaultPath(const std::string& rel) {
@@ -113,6 +116,9 @@ CaseRun RunSoftplcCase(const sim::Scenario& sc, const RunArgs& a, const std::str
   go.record_every_s = sc.log_interval_s;
   go.evaluation_start_s = sc.evaluation_start_s;
   go.heartbeat_timeout_s = 0;  // realtime-only watchdog
+  go.http_listen = a.http;
+  go.http_control = a.http_control;
+  go.web_root = DefaultWebRoot();
   go.metadata = {{"scenario", sc.name},
                  {"scenario_file", sc.file},
                  {"seed", std::to_string(sc.seed)},
@@ -123,6 +129,10 @@ CaseRun RunSoftplcCase(const sim::Scenario& sc, const RunArgs& a, const std::str
   const int map_mode = ModeValue(mode);
   gateway::Gateway gw(go, sim::MakePlant(sc));
   const int port = gw.port();
+  if (!a.http.empty()) {
+    std::fprintf(stderr, "hils run: %s web view on http://%s:%u/\n", sc.name.c_str(),
+                 gateway::ParseListen(a.http).first.c_str(), gw.http_port());
+  }
 
   plc::SoftplcConfig cfg;
   cfg.program_files = {a.program};
@@ -131,6 +141,7 @@ CaseRun RunSoftplcCase(const sim::Scenario& sc, const RunArgs& a, const std::str
   cfg.modbus.port = port;
   cfg.runtime.cycle_s = cycle_s;
   cfg.runtime.lockstep = true;
+  cfg.runtime.pace = a.pace >= 0 ? a.pace : (a.http.empty() ? 0.0 : 1.0);
   cfg.runtime.max_cycles = std::lround(duration / cycle_s);
   cfg.runtime.reconnect_min_s = 0.01;
   cfg.runtime.reconnect_max_s = 0.1;
@@ -289,8 +300,19 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("--io", args->io, "I/O binding (default config/softplc/ahc_io.yaml)");
   cmd->add_option("--map", args->map, "register map (default config/register_map.yaml)");
   cmd->add_flag("--quiet", args->quiet, "no soft-PLC log lines");
+  auto* http = cmd->add_option("--http", args->http,
+                               "serve the live web view of the soft-PLC run on HOST:PORT");
+  http->excludes(all);
+  cmd->add_flag("--http-control", args->http_control, "operator controls in the web view")
+      ->needs(http);
+  cmd->add_option("--pace", args->pace,
+                  "run at most this many times real time (default: 1 with --http, else flat out)")
+      ->check(CLI::NonNegativeNumber);
   cmd->callback([args] {
     if (!args->all && args->scenario.empty()) throw CLI::RequiredError("--scenario or --all");
+    if (!args->http.empty() && args->controller != "softplc") {
+      throw CLI::ValidationError("--http", "the web view needs --controller softplc");
+    }
     ExitCode() = RunMain(*args);
   });
 }
