@@ -29,7 +29,9 @@ struct SceneFrame {
   std::array<double, 6> vessel_pose{};  ///< x, y, z of O (m); roll, pitch, yaw (rad)
   /// Crane points: pedestal base, pedestal top (slew bearing), boom foot, knuckle, tip.
   std::array<std::array<double, 3>, 5> crane_points{};
-  std::array<double, 3> manifold{};  ///< manifold centre, m (z up, negative below the surface)
+  /// Manifold reference point: the rope attachment at the top of the body (its depth is
+  /// manifold_depth); the body extends manifold_height_m below it. m, z up.
+  std::array<double, 3> manifold{};
 };
 
 }  // namespace hils::sim

@@ -191,6 +191,8 @@ function buildVessel(hull) {
   return g;
 }
 
+const SLING_M = 2; // drawn only: the plant has the body right below its attachment point
+
 function buildManifold(m) {
   const L = m.length_m || 10, W = m.width_m || 8, H = m.height_m || 4;
   const g = new THREE.Group();
@@ -220,13 +222,19 @@ function buildManifold(m) {
     pipe.position.set(0, (i * W) / 4, H / 2 - 0.2);
     g.add(pipe);
   }
-  // Slings from the four top corners to the hook, 5 m above the top.
-  const hook = new THREE.Vector3(0, 0, H / 2 + 5);
+  // Slings from the four top corners to the hook, SLING_M above the top.
+  const hook = new THREE.Vector3(0, 0, H / 2 + SLING_M);
   const pts = [];
   for (const sx of [-1, 1]) for (const sy of [-1, 1]) pts.push(new THREE.Vector3((sx * L) / 2, (sy * W) / 2, H / 2), hook);
   g.add(new THREE.LineSegments(new THREE.BufferGeometry().setFromPoints(pts), new THREE.LineBasicMaterial({ color: 0x222222 })));
-  g.userData = { L, W, H, hookZ: H / 2 + 5 };
-  return g;
+  // The plant's point (scene.manifold, whose depth is manifold_depth) is the rope attachment at
+  // the top; the body hangs below it. Origin of the returned group = that point = the hook.
+  g.position.set(0, 0, -(H / 2 + SLING_M));
+  const outer = new THREE.Group();
+  outer.name = 'manifold';
+  outer.add(g);
+  outer.userData = { L, W, H, hookZ: 0, centreZ: -(H / 2 + SLING_M) };
+  return outer;
 }
 
 /** Unit-height mesh placed between two points (local +Y along a->b). */
@@ -734,7 +742,7 @@ export class PlantView {
     pa.setXYZ(1, hook.x, hook.y, hook.z);
     pa.needsUpdate = true;
     this.ropeTube.set(tip, hook);
-    const refZ = m[2] + pose.refOffset;
+    const refZ = m[2] + pose.refOffset + mu.centreZ; // box centre at the reference depth
     this.refRing.position.set(m[0], m[1], refZ);
 
     // Sea at the same plant time, centred on the vessel (grid snapped so it does not swim).
@@ -749,7 +757,7 @@ export class PlantView {
     this.rovCamera.position.copy(this.toThree(rovPlant));
     this.rovCamera.lookAt(this.toThree([m[0], m[1], refZ + 1]));
     this.rovLamp.position.copy(this.rovCamera.position);
-    this.rovLamp.target.position.copy(this.toThree([m[0], m[1], m[2]]));
+    this.rovLamp.target.position.copy(this.toThree([m[0], m[1], m[2] + mu.centreZ]));
   }
 
   /** Reads the drawing buffer (preserveDrawingBuffer) and summarises it for tests. */
