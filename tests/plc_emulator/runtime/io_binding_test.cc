@@ -3,6 +3,7 @@
 // and binding errors that name the binding file's line.
 #include "plc_emulator/runtime/io_binding.h"
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -107,7 +108,7 @@ TEST(IoBinding, ReadsNeverSpanAGapInTheMap) {
 
 TEST(IoBinding, ReadsSplitAt125Registers) {
   std::vector<RegisterSpec> map;
-  for (int a = 0; a < 200; a += 2) map.push_back(Ir("r" + std::to_string(a), a));
+  for (int a = 0; a < 200; a += 2) map.push_back(Ir(fmt::format("r{}", a), a));
   std::vector<IoPoint> pts;
   for (const auto& s : map) pts.push_back(Point(s));
   const auto batches = PlanReads(pts, map);
@@ -121,7 +122,7 @@ TEST(IoBinding, ReadsSplitAt125Registers) {
 TEST(IoBinding, WritesMergeOnlyAdjacentOutputsAndSplitAt123) {
   std::vector<RegisterSpec> map;
   for (int a = 0; a < 200; ++a) {
-    RegisterSpec s = Ir("h" + std::to_string(a), a, RegType::kUint);
+    RegisterSpec s = Ir(fmt::format("h{}", a), a, RegType::kUint);
     s.table = RegTable::kHoldingRegister;
     s.writable = true;
     map.push_back(s);
