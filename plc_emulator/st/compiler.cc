@@ -834,13 +834,22 @@ class Compiler {
       case StmtKind::kCall:
         return CompileCallStmt(*st.a, s);
       case StmtKind::kIf: {
-        auto n = std::make_unique<IfNode>();
+        // Compiled in source order (diagnostics), built back to front: ELSIF nests in ELSE.
+        std::vector<std::pair<ExprUP, Block>> branches;
         for (const auto& [cond, body] : st.branches) {
           TExpr c = CompileCond(*cond, s, "IF condition");
-          n->Add(std::move(c.node), CompileBlock(body, s));
+          Block b = CompileBlock(body, s);
+          branches.emplace_back(std::move(c.node), std::move(b));
         }
-        n->otherwise = CompileBlock(st.else_body, s);
-        return n;
+        Block tail = CompileBlock(st.else_body, s);
+        for (size_t i = branches.size(); i-- > 1;) {
+          StmtUP n =
+              MakeIf(std::move(branches[i].first), std::move(branches[i].second), std::move(tail));
+          n->loc = AddLoc(st.loc);
+          tail = Block{};
+          tail.push_back(std::move(n));
+        }
+        return MakeIf(std::move(branches[0].first), std::move(branches[0].second), std::move(tail));
       }
       case StmtKind::kCase:
         return CompileCase(st, s);

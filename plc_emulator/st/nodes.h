@@ -764,6 +764,39 @@ struct IfNode : StmtNode {
   Block otherwise;
 };
 
+/// Two-way IF whose condition node type C is known statically: C::Eval is called directly (and
+/// inlined), so a comparison of leaf operands costs no virtual call. ELSIF chains are nested
+/// IfT nodes in the ELSE block (same evaluation order and flow as IfNode).
+template <class C>
+struct IfT : StmtNode {
+  Flow Exec(Ctx& c) const override { return RunBlock(cond->Eval(c) ? then_b : else_b, c); }
+  std::unique_ptr<C> cond;
+  Block then_b, else_b;
+};
+template <class Derived>
+StmtUP ExprOf<bool, Derived>::FuseIf(ExprUP& self, Block& t, Block& e) {
+  auto n = std::make_unique<IfT<Derived>>();
+  n->cond.reset(static_cast<Derived*>(self.release()));
+  n->then_b = std::move(t);
+  n->else_b = std::move(e);
+  return n;
+}
+
+/// IF c THEN t ELSE e as a fused IfT (IF NOT x: x with the blocks swapped), IfNode otherwise.
+inline StmtUP MakeIf(ExprUP cond, Block t, Block e) {
+  if (auto* n = dynamic_cast<NotB*>(cond.get())) {
+    ExprUP inner = std::move(n->a);
+    cond = std::move(inner);
+    std::swap(t, e);
+  }
+  ExprNode* raw = cond.get();
+  if (StmtUP s = raw->FuseIf(cond, t, e)) return s;
+  auto n = std::make_unique<IfNode>();
+  n->Add(std::move(cond), std::move(t));
+  n->otherwise = std::move(e);
+  return n;
+}
+
 struct CaseNode : StmtNode {
   struct Range {
     int64_t lo, hi;

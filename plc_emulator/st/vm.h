@@ -134,6 +134,11 @@ struct ExprNode {
   /// Superinstruction hook: a statement storing this node's value at base+off in one step
   /// (target storage type == evaluation type), or null. May move the node's operands out.
   virtual StmtUP FuseStore(int base, uint32_t off);
+  /// Superinstruction hook of BOOL nodes: `IF self THEN t ELSE e END_IF` as one statement that
+  /// evaluates this node's type statically (no virtual call for the condition), or null. On
+  /// success takes ownership of *self (== this) and the blocks.
+  virtual StmtUP FuseIf(std::unique_ptr<ExprNode>& self, std::vector<StmtUP>& t,
+                        std::vector<StmtUP>& e);
   virtual bool B(Ctx&) const { __builtin_trap(); }
   virtual int64_t I(Ctx&) const { __builtin_trap(); }
   virtual float F(Ctx&) const { __builtin_trap(); }
@@ -167,6 +172,8 @@ struct ExprOf;
 template <class Derived>
 struct ExprOf<bool, Derived> : ExprNode {
   bool B(Ctx& c) const final { return static_cast<const Derived*>(this)->Eval(c); }
+  StmtUP FuseIf(std::unique_ptr<ExprNode>& self, std::vector<StmtUP>& t,
+                std::vector<StmtUP>& e) override;  // defined in nodes.h (IfT)
 };
 template <class Derived>
 struct ExprOf<int64_t, Derived> : ExprNode {
@@ -197,6 +204,10 @@ struct StmtNode {
 using Block = std::vector<StmtUP>;
 
 inline StmtUP ExprNode::FuseStore(int, uint32_t) { return nullptr; }
+inline StmtUP ExprNode::FuseIf(std::unique_ptr<ExprNode>&, std::vector<StmtUP>&,
+                               std::vector<StmtUP>&) {
+  return nullptr;
+}
 
 inline Flow RunBlock(const Block& b, Ctx& c) {
   for (const StmtUP& s : b) {
