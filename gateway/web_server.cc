@@ -119,21 +119,31 @@ std::string HostName(std::string_view s) {
   return Lower(s.substr(0, s.find(':')));
 }
 
+// "localhost" or a loopback address literal ("127.0.0.1", "127.1.2.3", "[::1]").
 bool IsLoopbackName(const std::string& h) {
-  return h == "localhost" || h == "127.0.0.1" || h == "[::1]";
+  if (h == "localhost") return true;
+  const std::string bare =
+      h.size() > 2 && h.front() == '[' && h.back() == ']' ? h.substr(1, h.size() - 2) : h;
+  boost::system::error_code ec;
+  const auto a = asio::ip::make_address(bare, ec);
+  return !ec && a.is_loopback();
 }
 
-// False when a browser says the page opening the socket came from another site than the one
-// it connected to (cross-site WebSocket use); requests without Origin (tools) pass.
-bool SameOrigin(const http::request<http::string_body>& req) {
+// False when the page that opened the socket may not write: a browser says (Origin) the page
+// came from another site than the one it connected to (cross-site WebSocket use), or, on a
+// loopback listener, it connected under a name that is not a loopback name - a DNS rebinding
+// page (evil.example re-resolved to 127.0.0.1), whose Origin and Host agree. Requests without
+// Origin (tools) pass.
+bool SameOrigin(const http::request<http::string_body>& req, bool loopback_listener) {
   const auto origin = req.find(http::field::origin);
   if (origin == req.end()) return true;
   const std::string o = HostName(std::string_view(origin->value().data(), origin->value().size()));
+  if (IsLoopbackName(o)) return true;  // a page served from this machine (e.g. vite dev)
   const auto host = req.find(http::field::host);
   const std::string h =
       host == req.end() ? ""
                         : HostName(std::string_view(host->value().data(), host->value().size()));
-  return (!o.empty() && o == h) || IsLoopbackName(o);
+  return !o.empty() && o == h && (!loopback_listener || IsLoopbackName(h));
 }
 
 std::string BuiltInPage(const std::string& web_root) {
@@ -185,6 +195,7 @@ class WebServer::Impl : public std::enable_shared_from_this<WebServer::Impl> {
       acceptor_.bind(ep);
       acceptor_.listen(asio::socket_base::max_listen_connections);
       port_ = acceptor_.local_endpoint().port();
+      loopback_ = ep.address().is_loopback();
     } catch (const boost::system::system_error& e) {
       throw std::runtime_error(fmt::format("cannot listen for HTTP on {}:{}: {}", opt_.address,
                                            opt_.port, e.code().message()));
@@ -214,6 +225,7 @@ class WebServer::Impl : public std::enable_shared_from_this<WebServer::Impl> {
   // Used by the sessions.
   Reply Route(const http::request<http::string_body>& req);
   bool running() const { return running_; }
+  bool loopback() const { return loopback_; }
   const WebServerOptions& opt() const { return opt_; }
   WebBackend* backend() const { return backend_; }
   bool AdmitWs() const { return static_cast<int>(ws_.size()) < opt_.max_ws_clients; }
@@ -239,6 +251,7 @@ class WebServer::Impl : public std::enable_shared_from_this<WebServer::Impl> {
   WebBackend* backend_;
   tcp::acceptor acceptor_;
   uint16_t port_ = 0;
+  bool loopback_ = false;  // listening on a loopback address
   fs::path root_;
   bool running_ = false;
   bool notify_ = true;
@@ -507,7 +520,8 @@ void WebServer::Impl::HttpSession::OnRead(beast::error_code ec) {
           false, req.version(), false);
       return;
     }
-    auto ws = std::make_shared<WsSession>(srv_, stream_.release_socket(), peer_, SameOrigin(req));
+    auto ws = std::make_shared<WsSession>(srv_, stream_.release_socket(), peer_,
+                                          SameOrigin(req, srv_->loopback()));
     srv_->AddWs(ws);
     ws->Start(req);
     return;

@@ -106,7 +106,10 @@ bool PythonParses(const std::string& text) {
 // A Beast WebSocket client with timeouts (its own io_context, run only inside the calls).
 class WsClient {
  public:
-  explicit WsClient(uint16_t port, int receive_buffer = 0, std::string origin = "") : ws_(io_) {
+  /// `host`: the Host header ("" = 127.0.0.1:PORT), as a browser sends the name it connected to.
+  explicit WsClient(uint16_t port, int receive_buffer = 0, std::string origin = "",
+                    std::string host = "")
+      : ws_(io_) {
     auto& sock = beast::get_lowest_layer(ws_);
     sock.open(tcp::v4());
     if (receive_buffer > 0) sock.set_option(asio::socket_base::receive_buffer_size(receive_buffer));
@@ -117,7 +120,7 @@ class WsClient {
       ws_.set_option(websocket::stream_base::decorator(
           [origin](websocket::request_type& req) { req.set(beast::http::field::origin, origin); }));
     }
-    ws_.handshake(fmt::format("127.0.0.1:{}", port), "/ws", ec);
+    ws_.handshake(host.empty() ? fmt::format("127.0.0.1:{}", port) : host, "/ws", ec);
     ok_ = !ec;
     error_ = ec.message();
   }
@@ -606,7 +609,34 @@ TEST(WebServerTest, WriteFromAPageOfAnotherSiteIsRefused) {
   EXPECT_EQ(HoldingReal(c, g.map().Find("target_depth")->address), 197.1f);
   WsClient local(g.http(), 0, "http://localhost:5173");  // e.g. the vite dev server
   ASSERT_TRUE(local.Write(WriteMsg(2, "target_depth", "190")));
-  EXPECT_TRUE(local.ReadType("ack")->Get("ok")->boolean);
+  const auto ack = local.ReadType("ack");
+  ASSERT_TRUE(ack);
+  EXPECT_TRUE(ack->Get("ok")->boolean);
+}
+
+// DNS rebinding: a page of evil.example, its name re-resolved to 127.0.0.1, connects with
+// Origin and Host both evil.example. On a loopback listener that name cannot be ours.
+TEST(WebServerTest, WriteFromADnsRebindingPageIsRefused) {
+  WebGateway g(WebOptions(ClockMode::kLockstep, /*control=*/true));
+  Client c(g.port());
+  const std::string host = fmt::format("evil.example:{}", g.http());
+  WsClient rebound(g.http(), 0, "http://" + host, host);
+  ASSERT_TRUE(rebound.ok()) << rebound.error();  // may watch, may not write
+  ASSERT_TRUE(rebound.Write(WriteMsg(1, "target_depth", "190")));
+  auto ack = rebound.ReadType("ack");
+  ASSERT_TRUE(ack);
+  EXPECT_FALSE(ack->Get("ok")->boolean);
+  EXPECT_EQ(ack->Get("error")->string, "write from a page of another site");
+  EXPECT_EQ(HoldingReal(c, g.map().Find("target_depth")->address), 197.1f);
+  // The page served by the gateway itself, opened as http://127.0.0.1:PORT/ or localhost.
+  for (const std::string name : {"127.0.0.1", "localhost", "[::1]"}) {
+    const std::string self = fmt::format("{}:{}", name, g.http());
+    WsClient page(g.http(), 0, "http://" + self, self);
+    ASSERT_TRUE(page.Write(WriteMsg(2, "target_depth", "190")));
+    ack = page.ReadType("ack");
+    ASSERT_TRUE(ack) << name;
+    EXPECT_TRUE(ack->Get("ok")->boolean) << name << ": " << ack->Get("error")->string;
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
