@@ -50,9 +50,17 @@ std::string Array(const std::array<double, N>& a) {
 
 }  // namespace
 
+std::string ClipUtf8(std::string_view s, size_t max_bytes) {
+  if (s.size() <= max_bytes) return std::string(s);
+  size_t n = max_bytes;
+  while (n > 0 && (static_cast<unsigned char>(s[n]) & 0xC0) == 0x80) --n;  // not mid-character
+  return std::string(s.substr(0, n)) + "\u2026";
+}
+
 void WebEventRing::Add(const EventRecord& e) {
   items_.push_back(fmt::format(R"({{"t_s":{},"wall":{},"kind":{},"message":{}}})",
-                               JsonNumber(e.sim_time_s), Q(e.wall), Q(e.kind), Q(e.message)));
+                               JsonNumber(e.sim_time_s), Q(e.wall), Q(e.kind),
+                               Q(ClipUtf8(e.message, kWebEventMessageMax))));
   if (items_.size() > kWebEventBacklog) items_.pop_front();
   ++end_;
 }

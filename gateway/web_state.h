@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <deque>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "config/loader/register_map.h"
@@ -21,6 +22,14 @@ namespace hils::gateway {
 
 /// Events a new client gets (and the ring keeps).
 inline constexpr size_t kWebEventBacklog = 50;
+
+/// Longest event message a state message carries, in bytes (longer ones are cut at a character
+/// boundary and end in "..." (U+2026)): a web client's write can name any 64 KiB string, and
+/// every new client's first push repeats the last kWebEventBacklog events.
+inline constexpr size_t kWebEventMessageMax = 300;
+
+/// `s` cut to at most `max_bytes` at a UTF-8 character boundary, plus U+2026 when it was cut.
+std::string ClipUtf8(std::string_view s, size_t max_bytes);
 
 /// A JSON number: shortest text that reads back to the same double; null for NaN and inf.
 std::string JsonNumber(double v);

@@ -103,6 +103,30 @@ TEST(WebStateTest, EventRingKeepsTheLastFiftyInOrder) {
   EXPECT_TRUE(ParseJson(ring.Json(60, 60))->array.empty());
 }
 
+// A web client may name a 64 KiB "register" in a write; its refusal is an event, and each new
+// client's first push repeats the last 50 events: they must not carry the whole name.
+TEST(WebStateTest, EventRingCutsLongMessagesAtACharacterBoundary) {
+  WebEventRing ring;
+  const std::string huge = "127.0.0.1:5000: " + std::string(60000, 'x') + " = 1 refused";
+  std::string accents;
+  for (int i = 0; i < 1000; ++i) accents += "\xC3\xA9";  // U+00E9, two bytes each
+  ring.Add(EventRecord{1.0, "2026-12-12T16:40:00.000Z", "web-write", huge});
+  ring.Add(EventRecord{1.0, "2026-12-12T16:40:00.000Z", "web-write", "x" + accents});
+  ring.Add(EventRecord{1.0, "2026-12-12T16:40:00.000Z", "connect", "short"});
+  const std::string json = ring.Json(0, ring.end());
+  EXPECT_LT(json.size(), 3 * kWebEventMessageMax + 400);
+  const auto v = ParseJson(json);
+  ASSERT_TRUE(v && v->is_array());
+  ASSERT_EQ(v->array.size(), 3u);
+  const std::string ellipsis = "\xE2\x80\xA6";
+  const std::string& a = v->array[0].Get("message")->string;
+  EXPECT_EQ(a, huge.substr(0, kWebEventMessageMax) + ellipsis);
+  // 'x' + 149 whole characters fit in 300 bytes; the 150th would be cut in half.
+  const std::string& b = v->array[1].Get("message")->string;
+  EXPECT_EQ(b, "x" + accents.substr(0, 2 * 149) + ellipsis);
+  EXPECT_EQ(v->array[2].Get("message")->string, "short");
+}
+
 TEST(WebStateTest, StateHeadCarriesWordsAsModbusReadsThemAndDecodedValues) {
   RegisterImage image(DefaultMap());
   sim::SignalFrame f{};
