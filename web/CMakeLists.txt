@@ -33,27 +33,18 @@ if(WEB_OUT STREQUAL CMAKE_CURRENT_BINARY_DIR)
   message(FATAL_ERROR "web/: add it with a binary dir other than ${WEB_OUT} (vite empties it)")
 endif()
 
-# npm ci when node_modules is missing (npm writes node_modules/.package-lock.json) or the lock
-# file changed (stamp).
-set(NPM_STAMP ${CMAKE_CURRENT_BINARY_DIR}/npm_ci.stamp)
-add_custom_command(
-  OUTPUT ${NPM_STAMP} ${WEB_SRC}/node_modules/.package-lock.json
-  COMMAND ${NPM} ci --no-audit --no-fund
-  COMMAND ${CMAKE_COMMAND} -E touch ${NPM_STAMP}
-  DEPENDS ${WEB_SRC}/package.json ${WEB_SRC}/package-lock.json
-  WORKING_DIRECTORY ${WEB_SRC}
-  COMMENT "web: npm ci"
-  VERBATIM)
-
+# npm ci (when node_modules does not match the lock file) and vite build, under a lock that
+# every build dir shares: they all install into the one web/node_modules (build_web.cmake).
 file(GLOB_RECURSE WEB_SOURCES CONFIGURE_DEPENDS ${WEB_SRC}/src/* ${WEB_SRC}/public/*)
 set(VITE_STAMP ${CMAKE_CURRENT_BINARY_DIR}/vite_build.stamp)
 add_custom_command(
   OUTPUT ${VITE_STAMP}
-  COMMAND ${NPX} --no-install vite build --outDir ${WEB_OUT} --emptyOutDir --logLevel warn
+  COMMAND ${CMAKE_COMMAND} -DWEB_SRC=${WEB_SRC} -DWEB_OUT=${WEB_OUT} -DNPM=${NPM} -DNPX=${NPX}
+          -P ${WEB_SRC}/build_web.cmake
   COMMAND ${CMAKE_COMMAND} -E touch ${VITE_STAMP}
-  DEPENDS ${NPM_STAMP} ${WEB_SOURCES} ${WEB_SRC}/index.html ${WEB_SRC}/vite.config.js
-          ${WEB_SRC}/package-lock.json
+  DEPENDS ${WEB_SOURCES} ${WEB_SRC}/index.html ${WEB_SRC}/vite.config.js
+          ${WEB_SRC}/package.json ${WEB_SRC}/package-lock.json ${WEB_SRC}/build_web.cmake
   WORKING_DIRECTORY ${WEB_SRC}
-  COMMENT "web: vite build -> ${WEB_OUT}"
+  COMMENT "web: npm ci if needed, vite build -> ${WEB_OUT}"
   VERBATIM)
 add_custom_target(hils_web ALL DEPENDS ${VITE_STAMP})
