@@ -143,8 +143,30 @@ struct Scope {
 };
 
 /// Conversion node; a conversion of a variable of the running instance reads it directly.
+/// An integer conversion of an instance variable (ConvSelf<T0, int64, int64, F0>) followed by Fn
+/// becomes one ConvSelf computing Fn(F0(x)).
+template <class T0, class F0, class VT, class Fn>
+bool ComposeConv(ExprUP& a) {
+  if (auto* in = dynamic_cast<const ConvSelf<T0, int64_t, int64_t, F0>*>(a.get())) {
+    auto n = std::make_unique<ConvSelf<T0, int64_t, VT, FnThen<F0, Fn>>>();
+    n->off = in->off;
+    a = std::move(n);
+    return true;
+  }
+  return false;
+}
+
 template <class VF, class VT, class Fn>
 ExprUP Cv(ExprUP a, TK from) {
+  if constexpr (std::is_same_v<VF, int64_t>) {
+    // TIME_TO_DINT / TIME_TO_INT, WORD_TO_INT / DWORD_TO_DINT of a variable, then Fn.
+    if (ComposeConv<int64_t, FnTimeToMs<int32_t>, VT, Fn>(a) ||
+        ComposeConv<int64_t, FnTimeToMs<int16_t>, VT, Fn>(a) ||
+        ComposeConv<uint16_t, FnWrapI<int16_t>, VT, Fn>(a) ||
+        ComposeConv<uint32_t, FnWrapI<int32_t>, VT, Fn>(a)) {
+      return a;
+    }
+  }
   return WithScalar(from, [&]<class T, class V>() -> ExprUP {
     if constexpr (std::is_same_v<V, VF>) {
       if (auto* l = dynamic_cast<const LoadOff<T, V, kSelfBase>*>(a.get())) {
@@ -1967,6 +1989,7 @@ class Compiler {
         Fail(call.loc, "ST044", "VAR_IN_OUT '" + m.text + "' of " + ft->name + " must be assigned");
       }
     }
+    n->PackConsts(ft->size);
     n->inst = MakeAddr(std::move(*inst.place));
     return n;
   }

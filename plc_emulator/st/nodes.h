@@ -4,6 +4,8 @@
 // Integers are evaluated in int64_t and wrapped to the declared width after every operation.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -645,6 +647,12 @@ struct ConvSelf : ExprOf<VT, ConvSelf<T, VF, VT, Fn>> {
   VT Eval(Ctx& c) const { return Fn::Do(ToEval<T, VF>(Ld<T>(c.self + off))); }
   uint32_t off = 0;
 };
+/// Two conversions in one node (e.g. DINT_TO_REAL(TIME_TO_DINT(x))): F2(F1(v)), exactly as
+/// the two nodes would compute it.
+template <class F1, class F2>
+struct FnThen {
+  static auto Do(int64_t v) { return F2::Do(F1::Do(v)); }
+};
 template <class T>
 struct FnWrapI {
   static int64_t Do(int64_t v) { return Wrap<T>(static_cast<uint64_t>(v)); }
@@ -883,8 +891,54 @@ struct FbCallNode : StmtNode {
     uint32_t size;
     uint64_t bits;
   };
+  /// Constant inputs merged per 8-byte word of the instance: w = (w & keep) | bits.
+  struct ConstWord {
+    uint32_t off;
+    uint64_t keep;
+    uint64_t bits;
+  };
+  /// Moves the constant inputs that fit in an 8-byte word inside the instance into `words`.
+  void PackConsts(uint32_t inst_size) {
+    std::vector<ConstInput> rest;
+    std::vector<uint32_t> starts;
+    std::vector<std::array<uint8_t, 16>> bytes;  // per word: keep[8], bits[8]
+    for (const ConstInput& k : consts) {
+      const uint32_t start = k.off & ~7u;
+      if (start + 8 > inst_size || k.off - start + k.size > 8) {
+        rest.push_back(k);
+        continue;
+      }
+      size_t i = 0;
+      while (i < starts.size() && starts[i] != start) ++i;
+      if (i == starts.size()) {
+        starts.push_back(start);
+        std::array<uint8_t, 16> b{};
+        std::fill(b.begin(), b.begin() + 8, uint8_t{0xff});
+        bytes.push_back(b);
+      }
+      uint8_t kb[8];
+      std::memcpy(kb, &k.bits, 8);
+      for (uint32_t j = 0; j < k.size; ++j) {
+        bytes[i][k.off - start + j] = 0;
+        bytes[i][8 + k.off - start + j] = kb[j];
+      }
+    }
+    for (size_t i = 0; i < starts.size(); ++i) {
+      ConstWord w{starts[i], 0, 0};
+      std::memcpy(&w.keep, bytes[i].data(), 8);
+      std::memcpy(&w.bits, bytes[i].data() + 8, 8);
+      words.push_back(w);
+    }
+    consts = std::move(rest);
+  }
   Flow Exec(Ctx& c) const override {
     uint8_t* p = inst->Addr(c);
+    for (const ConstWord& w : words) {
+      uint64_t v;
+      std::memcpy(&v, p + w.off, 8);
+      v = (v & w.keep) | w.bits;
+      std::memcpy(p + w.off, &v, 8);
+    }
     for (const ConstInput& k : consts) {
       switch (k.size) {  // fixed-size copies compile to single moves
         case 1:
@@ -914,6 +968,7 @@ struct FbCallNode : StmtNode {
     return Flow::kNext;
   }
   AddrUP inst;
+  std::vector<ConstWord> words;
   std::vector<ConstInput> consts;
   Block inputs, outputs;
   const FbCode* code = nullptr;
