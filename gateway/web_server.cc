@@ -186,7 +186,7 @@ class WebServer::Impl : public std::enable_shared_from_this<WebServer::Impl> {
   class WsSession;
 
   Impl(asio::io_context& io, WebServerOptions options, WebBackend* backend)
-      : io_(io), opt_(std::move(options)), backend_(backend), acceptor_(io) {
+      : io_(io), opt_(std::move(options)), backend_(backend), acceptor_(io), accept_retry_(io) {
     try {
       const std::string host = opt_.address == "localhost" ? "127.0.0.1" : opt_.address;
       const tcp::endpoint ep(asio::ip::make_address(host), opt_.port);
@@ -250,6 +250,7 @@ class WebServer::Impl : public std::enable_shared_from_this<WebServer::Impl> {
   WebServerOptions opt_;
   WebBackend* backend_;
   tcp::acceptor acceptor_;
+  asio::steady_timer accept_retry_;  // after a failed accept (e.g. out of descriptors)
   uint16_t port_ = 0;
   bool loopback_ = false;  // listening on a loopback address
   fs::path root_;
@@ -533,7 +534,13 @@ void WebServer::Impl::Accept() {
   acceptor_.async_accept([self = shared_from_this()](beast::error_code ec, tcp::socket socket) {
     if (!self->running_) return;
     if (ec) {
-      if (ec != asio::error::operation_aborted) self->Accept();
+      if (ec == asio::error::operation_aborted) return;
+      // The pending connection stays in the backlog, so an immediate retry fails again at once
+      // (EMFILE, ENFILE, ENOBUFS): try again shortly instead of spinning the event loop.
+      self->accept_retry_.expires_after(std::chrono::milliseconds(100));
+      self->accept_retry_.async_wait([self](beast::error_code wait_ec) {
+        if (!wait_ec && self->running_) self->Accept();
+      });
       return;
     }
     try {
@@ -568,6 +575,7 @@ void WebServer::Impl::Stop(bool notify) {
   running_ = false;
   beast::error_code ec;
   acceptor_.close(ec);
+  accept_retry_.cancel();
   auto ws = ws_;  // Close() edits the list
   for (auto& s : ws) s->Close("gateway stopping");
   ws_.clear();

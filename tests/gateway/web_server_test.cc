@@ -3,6 +3,7 @@
 // FakePlant for closed-form values; the real plant (case_1-3) for /api/info and /api/state.
 #include <arpa/inet.h>
 #include <netinet/in.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -253,6 +254,16 @@ float HoldingReal(Client& c, int address) {
 
 std::string WriteMsg(int id, const std::string& name, const std::string& value) {
   return fmt::format(R"({{"type":"write","id":{},"name":"{}","value":{}}})", id, name, value);
+}
+
+// The next ack's "ok"; a missing ack fails the test (instead of dereferencing nothing).
+bool NextAckOk(WsClient& ws) {
+  const auto ack = ws.ReadType("ack");
+  if (!ack) {
+    ADD_FAILURE() << "no ack";
+    return false;
+  }
+  return ack->Get("ok")->boolean;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -527,7 +538,7 @@ TEST(WebServerTest, AcceptedWriteChangesTheHoldingRegister) {
   EXPECT_TRUE(logged);
   // An integer control.
   ASSERT_TRUE(ws.Write(WriteMsg(8, "ahc_mode", "2")));
-  EXPECT_TRUE(ws.ReadType("ack")->Get("ok")->boolean);
+  EXPECT_TRUE(NextAckOk(ws));
   uint16_t mode = 0;
   ASSERT_EQ(modbus_read_registers(c.ctx(), g.map().Find("ahc_mode")->address, 1, &mode), 1);
   EXPECT_EQ(mode, 2);
@@ -548,6 +559,7 @@ TEST(WebServerTest, OutOfRangeAndForbiddenWritesAreRefusedAndChangeNothing) {
   EXPECT_EQ(HoldingReal(c, addr), 197.1f);
   ASSERT_TRUE(ws.Write(WriteMsg(2, "target_depth", "null")));  // JSON's stand-in for NaN
   ack = ws.ReadType("ack");
+  ASSERT_TRUE(ack);
   EXPECT_THAT(ack->Get("error")->string, StartsWith("exception 03: "));
   EXPECT_EQ(HoldingReal(c, addr), 197.1f);
   // The PLC's own outputs are not operator controls.
@@ -573,7 +585,7 @@ TEST(WebServerTest, OutOfRangeAndForbiddenWritesAreRefusedAndChangeNothing) {
   EXPECT_TRUE(ack->Get("id")->is_null());
   EXPECT_FALSE(ack->Get("ok")->boolean);
   ASSERT_TRUE(ws.Write(WriteMsg(4, "lowering_speed", "0.5")));
-  EXPECT_TRUE(ws.ReadType("ack")->Get("ok")->boolean);
+  EXPECT_TRUE(NextAckOk(ws));
   // Refusals are events too.
   const JsonValue st = MustParse(Http(g.http(), "/api/state").body);
   int refused = 0;
@@ -605,7 +617,7 @@ TEST(WebServerTest, WriteFromAPageOfAnotherSiteIsRefused) {
   WsClient evil(g.http(), 0, "http://evil.example");
   ASSERT_TRUE(evil.ok());  // may watch, may not write
   ASSERT_TRUE(evil.Write(WriteMsg(1, "target_depth", "190")));
-  EXPECT_FALSE(evil.ReadType("ack")->Get("ok")->boolean);
+  EXPECT_FALSE(NextAckOk(evil));
   EXPECT_EQ(HoldingReal(c, g.map().Find("target_depth")->address), 197.1f);
   WsClient local(g.http(), 0, "http://localhost:5173");  // e.g. the vite dev server
   ASSERT_TRUE(local.Write(WriteMsg(2, "target_depth", "190")));
@@ -745,6 +757,47 @@ TEST(WebServerTest, BindFailureIsAClearError) {
   GatewayOptions off = TestOptions(ClockMode::kLockstep);  // no http_listen: no web view
   Gateway gw(std::move(off), std::make_unique<FakePlant>());
   EXPECT_EQ(gw.http_port(), 0);
+}
+
+// The process out of file descriptors: the web listener's accept fails (EMFILE) with the
+// connection still in the backlog. Retrying at once fails at once, so the loop must wait
+// between tries rather than spin a core; once descriptors are free the client is served.
+TEST(WebServerTest, AcceptFailingForLackOfDescriptorsDoesNotSpinTheLoop) {
+  WebGateway g(WebOptions(ClockMode::kLockstep));  // lockstep, no WebSocket: an idle loop
+  ASSERT_EQ(Http(g.http(), "/api/info").status, 200);
+  rlimit saved{};
+  ASSERT_EQ(getrlimit(RLIMIT_NOFILE, &saved), 0);
+  int highest = 0;
+  for (const auto& e : std::filesystem::directory_iterator("/proc/self/fd")) {
+    highest = std::max(highest, std::atoi(e.path().filename().c_str()));
+  }
+  rlimit low = saved;
+  low.rlim_cur = std::min<rlim_t>(saved.rlim_cur, highest + 64);
+  ASSERT_EQ(setrlimit(RLIMIT_NOFILE, &low), 0);
+  std::vector<int> fillers;
+  for (int fd; (fd = dup(0)) >= 0;) fillers.push_back(fd);
+  close(fillers.back());  // one left: the client's socket
+  fillers.pop_back();
+  auto client = std::make_unique<RawSocket>(g.http());
+  const bool connected = client->ok();  // the kernel completes it; accept() then lacks an fd
+  auto cpu_s = [] {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  };
+  const double cpu0 = cpu_s();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const double busy = cpu_s() - cpu0;
+  for (int fd : fillers) close(fd);
+  setrlimit(RLIMIT_NOFILE, &saved);
+  ASSERT_TRUE(connected);
+  std::printf("CPU while accept failed for 0.5 s: %.3f s\n", busy);
+  EXPECT_LT(busy, 0.15);  // spinning costs the whole 0.5 s of a core
+  const std::string req = "GET /api/info HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n";
+  ASSERT_TRUE(client->Send(req.data(), req.size()));
+  uint8_t head[12] = {};
+  ASSERT_TRUE(client->RecvAll(head, 12, 3000));  // served once descriptors are back
+  EXPECT_EQ(std::string(reinterpret_cast<char*>(head), 12), "HTTP/1.1 200");
 }
 
 // ---------------------------------------------------------------------------------------------
