@@ -248,6 +248,7 @@ class Compiler {
         Scope s;
         s.self = t;
         t->code->body = CompileBlock(pou->body, s);
+        t->code->straight = !MayJump(t->code->body);
       }
     }
     CheckRecursion();

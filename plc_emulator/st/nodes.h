@@ -754,6 +754,12 @@ struct IfNode : StmtNode {
     }
     return RunBlock(otherwise, c);
   }
+  bool MayJump() const override {
+    for (const Branch& b : branches) {
+      if (st::MayJump(b.body)) return true;
+    }
+    return st::MayJump(otherwise);
+  }
   void Add(ExprUP cond, Block body) {
     Branch b;
     if (auto* l = dynamic_cast<const SelfLoad<bool>*>(cond.get())) {
@@ -777,9 +783,18 @@ struct IfNode : StmtNode {
 /// IfT nodes in the ELSE block (same evaluation order and flow as IfNode).
 template <class C>
 struct IfT : StmtNode {
-  Flow Exec(Ctx& c) const override { return RunBlock(cond->Eval(c) ? then_b : else_b, c); }
+  Flow Exec(Ctx& c) const override {
+    const Block& b = cond->Eval(c) ? then_b : else_b;
+    if (straight) {
+      RunStraight(b, c);
+      return Flow::kNext;
+    }
+    return RunBlock(b, c);
+  }
+  bool MayJump() const override { return !straight; }
   std::unique_ptr<C> cond;
   Block then_b, else_b;
+  bool straight = false;  // neither block can EXIT/CONTINUE/RETURN
 };
 template <class Derived>
 StmtUP ExprOf<bool, Derived>::FuseIf(ExprUP& self, Block& t, Block& e) {
@@ -787,6 +802,7 @@ StmtUP ExprOf<bool, Derived>::FuseIf(ExprUP& self, Block& t, Block& e) {
   n->cond.reset(static_cast<Derived*>(self.release()));
   n->then_b = std::move(t);
   n->else_b = std::move(e);
+  n->straight = !MayJump(n->then_b) && !MayJump(n->else_b);
   return n;
 }
 
@@ -820,6 +836,12 @@ struct CaseNode : StmtNode {
     }
     return RunBlock(otherwise, c);
   }
+  bool MayJump() const override {
+    for (const Block& b : blocks) {
+      if (st::MayJump(b)) return true;
+    }
+    return st::MayJump(otherwise);
+  }
   ExprUP sel;
   std::vector<Range> ranges;
   std::vector<Block> blocks;
@@ -846,6 +868,7 @@ struct ForNode : StmtNode {
     St<T>(var, static_cast<T>(i));
     return Flow::kNext;
   }
+  bool MayJump() const override { return st::MayJump(body); }  // RETURN passes through
   uint32_t off = 0;
   ExprUP from, to, by;
   Block body;
@@ -861,6 +884,7 @@ struct WhileNode : StmtNode {
     }
     return Flow::kNext;
   }
+  bool MayJump() const override { return st::MayJump(body); }  // RETURN passes through
   ExprUP cond;
   Block body;
 };
@@ -874,12 +898,14 @@ struct RepeatNode : StmtNode {
     } while (!cond->B(c));
     return Flow::kNext;
   }
+  bool MayJump() const override { return st::MayJump(body); }  // RETURN passes through
   ExprUP cond;
   Block body;
 };
 struct JumpNode : StmtNode {
   explicit JumpNode(Flow f_) : f(f_) {}
   Flow Exec(Ctx&) const override { return f; }
+  bool MayJump() const override { return true; }
   Flow f;
 };
 
@@ -957,13 +983,13 @@ struct FbCallNode : StmtNode {
     }
     uint8_t* saved_fbp = c.fbp;
     c.fbp = p;
-    RunBlock(inputs, c);
+    RunStraight(inputs, c);  // stores and VAR_IN_OUT bindings: never jump
     uint8_t* saved_self = c.self;
     c.self = p;
     code->Run(c);
     c.self = saved_self;
     c.fbp = p;
-    RunBlock(outputs, c);
+    RunStraight(outputs, c);
     c.fbp = saved_fbp;
     return Flow::kNext;
   }

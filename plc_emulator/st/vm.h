@@ -199,9 +199,22 @@ enum class Flow : uint8_t { kNext, kExit, kContinue, kReturn };
 struct StmtNode {
   virtual ~StmtNode() = default;
   virtual Flow Exec(Ctx& c) const = 0;
+  /// True if Exec may return anything but Flow::kNext (EXIT/CONTINUE/RETURN inside).
+  virtual bool MayJump() const { return false; }
   uint32_t loc = 0;
 };
 using Block = std::vector<StmtUP>;
+
+inline bool MayJump(const Block& b) {
+  for (const StmtUP& s : b) {
+    if (s->MayJump()) return true;
+  }
+  return false;
+}
+/// A block without EXIT/CONTINUE/RETURN: no flow test per statement.
+inline void RunStraight(const Block& b, Ctx& c) {
+  for (const StmtUP& s : b) s->Exec(c);
+}
 
 inline StmtUP ExprNode::FuseStore(int, uint32_t) { return nullptr; }
 inline StmtUP ExprNode::FuseIf(std::unique_ptr<ExprNode>&, std::vector<StmtUP>&,
@@ -225,8 +238,13 @@ struct FbCode {
   void Run(Ctx& c) const {
     for (const auto& [off, size] : temps)
       std::memcpy(c.self + off, type->defaults.data() + off, size);
-    RunBlock(body, c);
+    if (straight) {
+      RunStraight(body, c);
+    } else {
+      RunBlock(body, c);
+    }
   }
+  bool straight = false;  // body has no RETURN: set by the compiler once the body is built
 };
 
 /// A FUNCTION: static frame in global memory, re-initialised per call.
