@@ -2,6 +2,7 @@
 // `signals`); conversion to edge units (kN, %, deg) happens here, for display only.
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
+import { SampleWindow } from './sample_window.js';
 
 const WINDOW_S = 60;
 const RAD2DEG = 180 / Math.PI;
@@ -44,8 +45,7 @@ const CHARTS = [
 export class Charts {
   constructor(container) {
     this.container = container;
-    this.t = [];
-    this.cols = CHARTS.map((c) => c.series.map(() => []));
+    this.samples = new SampleWindow(WINDOW_S, CHARTS.reduce((n, c) => n + c.series.length, 0));
     this.plots = [];
     this.dirty = false;
     this.lastDraw = 0;
@@ -102,23 +102,23 @@ export class Charts {
   }
 
   push(t, signals) {
-    if (!Number.isFinite(t)) return;
-    if (this.t.length && t < this.t[this.t.length - 1]) this.clear(); // plant restarted
-    this.t.push(t);
-    CHARTS.forEach((def, i) => def.series.forEach((s, j) => this.cols[i][j].push(s.get(signals || {}))));
-    let drop = 0;
-    while (drop < this.t.length && this.t[drop] < t - WINDOW_S) drop++;
-    if (drop > 0) {
-      this.t.splice(0, drop);
-      for (const c of this.cols) for (const col of c) col.splice(0, drop);
-    }
-    this.dirty = true;
+    const s = signals || {};
+    if (this.samples.push(t, CHARTS.flatMap((def) => def.series.map((ser) => ser.get(s))))) this.dirty = true;
   }
 
   clear() {
-    this.t = [];
-    this.cols = CHARTS.map((c) => c.series.map(() => []));
+    this.samples.clear();
     this.dirty = true;
+  }
+
+  /** The time column and, per chart, its series' columns (views into the sample window). */
+  get t() {
+    return this.samples.t;
+  }
+
+  chartColumns(i) {
+    const first = CHARTS.slice(0, i).reduce((n, c) => n + c.series.length, 0);
+    return this.samples.cols.slice(first, first + CHARTS[i].series.length);
   }
 
   /** Redraws at most every `minMs` (called from the animation loop). */
@@ -133,7 +133,7 @@ export class Charts {
     const tMax = tMin + WINDOW_S;
     this.plots.forEach(({ plot }, i) => {
       plot.batch(() => {
-        plot.setData([this.t, ...this.cols[i]], false);
+        plot.setData([this.t, ...this.chartColumns(i)], false);
         plot.setScale('x', { min: tMin, max: tMax });
       });
     });
