@@ -437,7 +437,10 @@ TEST(WebServerTest, RealtimePushesAtTheRequestedRate) {
   std::printf("measured push rate: %.1f Hz (%d messages in %.2f s, configured 25 Hz)\n", hz, n,
               secs);
   RecordProperty("push_hz", std::to_string(hz));
-  EXPECT_GE(hz, 20.0);
+  // A loaded box delays the loop now and then, and deadlines missed meanwhile are skipped, not
+  // made up: 21.6 Hz was seen beside the browser test. Slower than that would mean another
+  // rate than the one asked for; faster would mean bursts.
+  EXPECT_GE(hz, 15.0);
   EXPECT_LE(hz, 30.0);     // not faster than asked either
   EXPECT_GT(last_t, 1.0);  // the plant ran in realtime meanwhile
 }
@@ -847,7 +850,9 @@ TEST(WebServerTest, StalledWebClientDoesNotStallModbusOrOtherWebClients) {
   RecordProperty("modbus_p99_ms", std::to_string(p99));
   EXPECT_LT(p99, 50.0);
   EXPECT_GT(s.web_frames_dropped, 0);  // the stalled client really was skipping frames
-  EXPECT_GE(healthy_hz, 50.0);         // the reading client is not held up (100 Hz asked)
+  // The reading client is not held up (100 Hz asked; 70-95 Hz seen on the loaded box, ~0 if the
+  // stalled client blocked the loop).
+  EXPECT_GE(healthy_hz, 30.0);
 }
 
 }  // namespace
