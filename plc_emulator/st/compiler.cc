@@ -249,6 +249,7 @@ class Compiler {
         s.self = t;
         t->code->body = CompileBlock(pou->body, s);
         t->code->straight = !MayJump(t->code->body);
+        t->code->chained = t->code->straight && Chain(t->code->body);
       }
     }
     CheckRecursion();

@@ -157,8 +157,9 @@ template <class V, int B, Opd K>
 struct StoreOpd : StmtNode {
   Flow Exec(Ctx& c) const override {
     St<V>(BasePtr<B>(c) + off, a.Get(c));
-    return Flow::kNext;
+    return this->Continue(c);
   }
+  bool Chains() const override { return true; }
   uint32_t off = 0;
   Operand<V, K> a;
 };
@@ -274,8 +275,9 @@ struct StoreOff : StmtNode {
   StoreOff(uint32_t o, ExprUP e_) : off(o), e(std::move(e_)) {}
   Flow Exec(Ctx& c) const override {
     St<T>(BasePtr<B>(c) + off, ToStore<T, V>(Ev<V>(*e, c)));
-    return Flow::kNext;
+    return this->Continue(c);
   }
+  bool Chains() const override { return true; }
   uint32_t off;
   ExprUP e;
 };
@@ -401,8 +403,9 @@ struct StoreRealBin : StmtNode {
     const R x = a.Get(c);
     const R y = b.Get(c);
     St<R>(BasePtr<B>(c) + off, RealOp<R, O>(x, y));
-    return Flow::kNext;
+    return this->Continue(c);
   }
+  bool Chains() const override { return true; }
   uint32_t off = 0;
   Operand<R, KA> a;
   Operand<R, KB> b;
@@ -785,16 +788,22 @@ template <class C>
 struct IfT : StmtNode {
   Flow Exec(Ctx& c) const override {
     const Block& b = cond->Eval(c) ? then_b : else_b;
+    if (chained) {
+      RunChain(b, c);
+      return this->Continue(c);
+    }
     if (straight) {
       RunStraight(b, c);
-      return Flow::kNext;
+      return this->Continue(c);
     }
-    return RunBlock(b, c);
+    return RunBlock(b, c);  // not chained itself: next is null
   }
   bool MayJump() const override { return !straight; }
+  bool Chains() const override { return straight; }
   std::unique_ptr<C> cond;
   Block then_b, else_b;
   bool straight = false;  // neither block can EXIT/CONTINUE/RETURN
+  bool chained = false;   // both blocks linked by Chain()
 };
 template <class Derived>
 StmtUP ExprOf<bool, Derived>::FuseIf(ExprUP& self, Block& t, Block& e) {
@@ -803,6 +812,16 @@ StmtUP ExprOf<bool, Derived>::FuseIf(ExprUP& self, Block& t, Block& e) {
   n->then_b = std::move(t);
   n->else_b = std::move(e);
   n->straight = !MayJump(n->then_b) && !MayJump(n->else_b);
+  if (n->straight) {
+    // Both or neither: Chain() leaves a block it refuses untouched, so undo is not needed
+    // unless the first succeeded and the second did not.
+    const bool t_ok = Chain(n->then_b);
+    const bool e_ok = Chain(n->else_b);
+    if (t_ok != e_ok) {
+      for (StmtUP& s : t_ok ? n->then_b : n->else_b) s->next = nullptr;
+    }
+    n->chained = t_ok && e_ok;
+  }
   return n;
 }
 

@@ -201,6 +201,11 @@ struct StmtNode {
   virtual Flow Exec(Ctx& c) const = 0;
   /// True if Exec may return anything but Flow::kNext (EXIT/CONTINUE/RETURN inside).
   virtual bool MayJump() const { return false; }
+  /// True if Exec ends with `return Continue(c)`: a block of such nodes runs as a chain, each
+  /// node tail-calling the next (one indirect jump per statement, no loop in the parent).
+  virtual bool Chains() const { return false; }
+  Flow Continue(Ctx& c) const { return next ? next->Exec(c) : Flow::kNext; }
+  const StmtNode* next = nullptr;  // set by Chain() only; a chained block runs via RunChain
   uint32_t loc = 0;
 };
 using Block = std::vector<StmtUP>;
@@ -214,6 +219,18 @@ inline bool MayJump(const Block& b) {
 /// A block without EXIT/CONTINUE/RETURN: no flow test per statement.
 inline void RunStraight(const Block& b, Ctx& c) {
   for (const StmtUP& s : b) s->Exec(c);
+}
+/// Links a block whose nodes all chain and cannot jump; false (block untouched) otherwise.
+/// Its owner must then run it with RunChain only.
+inline bool Chain(Block& b) {
+  for (const StmtUP& s : b) {
+    if (!s->Chains() || s->MayJump()) return false;
+  }
+  for (size_t i = 0; i + 1 < b.size(); ++i) b[i]->next = b[i + 1].get();
+  return true;
+}
+inline void RunChain(const Block& b, Ctx& c) {
+  if (!b.empty()) b.front()->Exec(c);
 }
 
 inline StmtUP ExprNode::FuseStore(int, uint32_t) { return nullptr; }
@@ -238,13 +255,17 @@ struct FbCode {
   void Run(Ctx& c) const {
     for (const auto& [off, size] : temps)
       std::memcpy(c.self + off, type->defaults.data() + off, size);
-    if (straight) {
+    if (chained) {
+      RunChain(body, c);
+    } else if (straight) {
       RunStraight(body, c);
     } else {
       RunBlock(body, c);
     }
   }
-  bool straight = false;  // body has no RETURN: set by the compiler once the body is built
+  // Set by the compiler once the body is built: no RETURN / linked by Chain().
+  bool straight = false;
+  bool chained = false;
 };
 
 /// A FUNCTION: static frame in global memory, re-initialised per call.
