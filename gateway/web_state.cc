@@ -21,7 +21,51 @@ std::string JsonNumber(double v) {
 
 namespace {
 
-std::string Q(std::string_view s) { return JsonQuote(std::string(s)); }
+// Length of the well-formed UTF-8 sequence (RFC 3629) at the start of `s`, 0 if ill-formed.
+size_t Utf8Sequence(std::string_view s) {
+  const auto b = [&](size_t i) { return static_cast<unsigned char>(s[i]); };
+  const unsigned char c = b(0);
+  if (c < 0x80) return 1;
+  size_t n = 0;
+  unsigned char lo = 0x80, hi = 0xBF;  // range of the second byte
+  if (c >= 0xC2 && c <= 0xDF) {
+    n = 2;
+  } else if (c >= 0xE0 && c <= 0xEF) {
+    n = 3;
+    if (c == 0xE0) lo = 0xA0;  // no overlong forms
+    if (c == 0xED) hi = 0x9F;  // no surrogates
+  } else if (c >= 0xF0 && c <= 0xF4) {
+    n = 4;
+    if (c == 0xF0) lo = 0x90;
+    if (c == 0xF4) hi = 0x8F;  // nothing above U+10FFFF
+  } else {
+    return 0;
+  }
+  if (s.size() < n || b(1) < lo || b(1) > hi) return 0;
+  for (size_t i = 2; i < n; ++i) {
+    if (b(i) < 0x80 || b(i) > 0xBF) return 0;
+  }
+  return n;
+}
+
+// A JSON string of `s`, made valid UTF-8 first: a browser fails a WebSocket whose text frame is
+// not (RFC 6455), and would then reconnect to the same event (a map path in a legacy encoding)
+// in its first push, again and again.
+std::string Q(std::string_view s) {
+  std::string valid;
+  valid.reserve(s.size());
+  for (size_t i = 0; i < s.size();) {
+    const size_t n = Utf8Sequence(s.substr(i));
+    if (n == 0) {
+      valid += "\xEF\xBF\xBD";  // U+FFFD for each byte that starts no well-formed sequence
+      ++i;
+    } else {
+      valid.append(s.substr(i, n));
+      i += n;
+    }
+  }
+  return JsonQuote(valid);
+}
 
 bool IsInteger(DataType t) {
   return t == DataType::kInt || t == DataType::kUint || t == DataType::kDint ||

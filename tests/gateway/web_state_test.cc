@@ -127,6 +127,28 @@ TEST(WebStateTest, EventRingCutsLongMessagesAtACharacterBoundary) {
   EXPECT_EQ(v->array[2].Get("message")->string, "short");
 }
 
+// A WebSocket text frame must be UTF-8, or the browser drops the connection (and gets the same
+// events again on reconnecting): ill-formed bytes, e.g. a Latin-1 map path in the "start"
+// event, reach the page as U+FFFD, one per byte; well-formed text is untouched.
+TEST(WebStateTest, EventTextIsAlwaysValidUtf8) {
+  const std::string fffd = "\xEF\xBF\xBD";
+  const std::pair<std::string, std::string> cases[] = {
+      {"map /home/j\xF6rg/m.yaml", "map /home/j" + fffd + "rg/m.yaml"},  // Latin-1
+      {"\xC0\xAF", fffd + fffd},                                         // overlong '/'
+      {"\xED\xA0\x80", fffd + fffd + fffd},                              // a surrogate
+      {"\xF4\x90\x80\x80", fffd + fffd + fffd + fffd},                   // above U+10FFFF
+      {"cut \xE2\x82", "cut " + fffd + fffd},                            // cut short
+      {"ok \xC3\xA9 \xE2\x82\xAC \xF0\x9F\x98\x80", "ok \xC3\xA9 \xE2\x82\xAC \xF0\x9F\x98\x80"},
+  };
+  for (const auto& [in, want] : cases) {
+    WebEventRing ring;
+    ring.Add(EventRecord{0.0, "2026-12-12T16:40:00.000Z", "start", in});
+    const auto v = ParseJson(ring.Json(0, 1));
+    ASSERT_TRUE(v && v->is_array() && v->array.size() == 1u);
+    EXPECT_EQ(v->array[0].Get("message")->string, want);
+  }
+}
+
 TEST(WebStateTest, StateHeadCarriesWordsAsModbusReadsThemAndDecodedValues) {
   RegisterImage image(DefaultMap());
   sim::SignalFrame f{};
