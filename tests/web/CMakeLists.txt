@@ -18,18 +18,13 @@ if(NOT EXISTS ${HILS_CHROMIUM})
   message(STATUS "browser tests: ${HILS_CHROMIUM} not found; they will be skipped")
 endif()
 
-# playwright-core into tests/web/node_modules (gitignored): again when the lock changes or
-# node_modules is gone (npm writes node_modules/.package-lock.json).
-set(stamp ${CMAKE_CURRENT_BINARY_DIR}/npm-ci.stamp)
-add_custom_command(
-  OUTPUT ${stamp} ${CMAKE_CURRENT_SOURCE_DIR}/node_modules/.package-lock.json
-  COMMAND ${HILS_NPM} ci --no-audit --no-fund --loglevel=error
-  COMMAND ${CMAKE_COMMAND} -E touch ${stamp}
-  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/package.json ${CMAKE_CURRENT_SOURCE_DIR}/package-lock.json
-  COMMENT "tests/web: npm ci (playwright-core)"
+# playwright-core into tests/web/node_modules (gitignored), by npm ci when it does not match the
+# lock file; a cheap check on every build (npm_ci.cmake: shared by all build dirs, under a lock).
+add_custom_target(
+  web_test_deps ALL
+  COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR} -DNPM=${HILS_NPM}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/npm_ci.cmake
   VERBATIM)
-add_custom_target(web_test_deps ALL DEPENDS ${stamp})
 
 set(HILS_WEB_ARTIFACTS ${CMAKE_BINARY_DIR}/test-artifacts/web)
 set(env
