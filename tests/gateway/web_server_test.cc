@@ -803,6 +803,33 @@ TEST(WebServerTest, AcceptFailingForLackOfDescriptorsDoesNotSpinTheLoop) {
   EXPECT_EQ(std::string(reinterpret_cast<char*>(head), 12), "HTTP/1.1 200");
 }
 
+// Stopping the gateway with web connections in every state (WebSocket open and reading, open
+// with a write pending to a client that stopped reading, an HTTP request half sent, a bare TCP
+// connection): the loop ends, every connection is closed, nothing outlives what it uses (run
+// under valgrind or ASan to see that part).
+TEST(WebServerTest, StopsWithConnectionsInEveryState) {
+  auto g = std::make_unique<WebGateway>(WebOptions(ClockMode::kRealtime));
+  const uint16_t port = g->http();
+  WsClient reading(port);
+  WsClient stalled(port, /*receive_buffer=*/2048);
+  ASSERT_TRUE(reading.ok());
+  ASSERT_TRUE(stalled.ok());
+  ASSERT_TRUE(reading.ReadType("state"));
+  RawSocket half(port);
+  const std::string part = "GET /api/info HTTP/1.1\r\nHost: 127.0.0.1\r\n";
+  ASSERT_TRUE(half.Send(part.data(), part.size()));
+  RawSocket bare(port);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the stalled one fills up
+  const auto t0 = Clock::now();
+  g.reset();  // Stop() + join
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 2.0);
+  EXPECT_TRUE(half.ClosedByPeer(2000));
+  EXPECT_TRUE(bare.ClosedByPeer(2000));
+  for (int k = 0; k < 100 && reading.Read(0.5); ++k) {
+  }
+  EXPECT_FALSE(reading.Read(0.5));  // closed, not just quiet
+}
+
 // ---------------------------------------------------------------------------------------------
 // A browser that stops reading
 
