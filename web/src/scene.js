@@ -330,11 +330,14 @@ function interpolate(buf, t) {
   };
 }
 
-function validSceneFrame(s) {
-  return (
-    s && Array.isArray(s.vessel) && s.vessel.length >= 6 && Array.isArray(s.crane) && s.crane.length >= 5 &&
-    s.crane.every((p) => Array.isArray(p) && p.length >= 3) && Array.isArray(s.manifold) && s.manifold.length >= 3
-  );
+/**
+ * A pose the view can draw: vessel [6], crane [5][3], manifold [3], all finite. The gateway
+ * writes NaN as null; such a frame is skipped (the picture holds the last good pose) rather
+ * than drawn at the origin or interpolated into NaN.
+ */
+export function validSceneFrame(s) {
+  const finite = (a, n) => Array.isArray(a) && a.length >= n && a.slice(0, n).every(Number.isFinite);
+  return !!s && finite(s.vessel, 6) && Array.isArray(s.crane) && s.crane.length >= 5 && s.crane.every((p) => finite(p, 3)) && finite(s.manifold, 3);
 }
 
 export class PlantView {
