@@ -788,9 +788,9 @@ template <class C>
 struct IfT : StmtNode {
   Flow Exec(Ctx& c) const override {
     const Block& b = cond->Eval(c) ? then_b : else_b;
-    if (chained) {
-      RunChain(b, c);
-      return this->Continue(c);
+    if (chained) {  // the branch's last statement continues with our next: one tail jump
+      const StmtNode* first = b.empty() ? this->next : b.front().get();
+      return first ? first->Exec(c) : Flow::kNext;
     }
     if (straight) {
       RunStraight(b, c);
@@ -800,6 +800,13 @@ struct IfT : StmtNode {
   }
   bool MayJump() const override { return !straight; }
   bool Chains() const override { return straight; }
+  void SetNext(const StmtNode* n) override {
+    this->next = n;
+    if (chained) {
+      if (!then_b.empty()) then_b.back()->SetNext(n);
+      if (!else_b.empty()) else_b.back()->SetNext(n);
+    }
+  }
   std::unique_ptr<C> cond;
   Block then_b, else_b;
   bool straight = false;  // neither block can EXIT/CONTINUE/RETURN
@@ -818,7 +825,7 @@ StmtUP ExprOf<bool, Derived>::FuseIf(ExprUP& self, Block& t, Block& e) {
     const bool t_ok = Chain(n->then_b);
     const bool e_ok = Chain(n->else_b);
     if (t_ok != e_ok) {
-      for (StmtUP& s : t_ok ? n->then_b : n->else_b) s->next = nullptr;
+      for (StmtUP& s : t_ok ? n->then_b : n->else_b) s->SetNext(nullptr);
     }
     n->chained = t_ok && e_ok;
   }

@@ -205,6 +205,8 @@ struct StmtNode {
   /// node tail-calling the next (one indirect jump per statement, no loop in the parent).
   virtual bool Chains() const { return false; }
   Flow Continue(Ctx& c) const { return next ? next->Exec(c) : Flow::kNext; }
+  /// Links this node to the statement after it (a fused IF also links its branches' ends).
+  virtual void SetNext(const StmtNode* n) { next = n; }
   const StmtNode* next = nullptr;  // set by Chain() only; a chained block runs via RunChain
   uint32_t loc = 0;
 };
@@ -226,7 +228,7 @@ inline bool Chain(Block& b) {
   for (const StmtUP& s : b) {
     if (!s->Chains() || s->MayJump()) return false;
   }
-  for (size_t i = 0; i + 1 < b.size(); ++i) b[i]->next = b[i + 1].get();
+  for (size_t i = 0; i + 1 < b.size(); ++i) b[i]->SetNext(b[i + 1].get());
   return true;
 }
 inline void RunChain(const Block& b, Ctx& c) {
