@@ -385,20 +385,17 @@ TEST(WebServerTest, RealPlantInfoAndStateParseAndMatchModbus) {
   EXPECT_EQ(info.Get("scenario")->string, scenario.name);
   const JsonValue* scene = info.Get("scene");
   ASSERT_NE(scene, nullptr);
-  if (!scene->is_null()) {  // the plant's scene hooks (sim/plant.cc)
-    EXPECT_GT(scene->Get("hull")->Get("length_m")->number, 10.0);
-    EXPECT_TRUE(scene->Get("sea")->Get("components")->is_array());
-  }
+  ASSERT_TRUE(scene->is_object());  // the plant's scene hooks (sim/plant.cc)
+  EXPECT_GT(scene->Get("hull")->Get("length_m")->number, 10.0);
+  EXPECT_FALSE(scene->Get("sea")->Get("components")->array.empty());
   const HttpResponse rs = Http(g.http(), "/api/state");
   ASSERT_EQ(rs.status, 200);
   EXPECT_TRUE(PythonParses(rs.body));
   const JsonValue st = MustParse(rs.body);
   EXPECT_EQ(st.Get("steps")->number, 30);
-  if (!scene->is_null()) {
-    ASSERT_TRUE(st.Get("scene")->is_object());
-    EXPECT_EQ(st.Get("scene")->Get("vessel")->array.size(), 6u);
-    EXPECT_EQ(st.Get("scene")->Get("crane")->array.size(), 5u);
-  }
+  ASSERT_TRUE(st.Get("scene")->is_object());
+  EXPECT_EQ(st.Get("scene")->Get("vessel")->array.size(), 6u);
+  EXPECT_EQ(st.Get("scene")->Get("crane")->array.size(), 5u);
   const auto& regs = st.Get("registers")->array;
   size_t i = 0;
   for (const auto& e : g.map().entries) {
