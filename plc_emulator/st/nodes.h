@@ -1017,8 +1017,9 @@ struct FbCallNode : StmtNode {
     c.fbp = p;
     RunStraight(outputs, c);
     c.fbp = saved_fbp;
-    return Flow::kNext;
+    return Continue(c);
   }
+  bool Chains() const override { return true; }
   AddrUP inst;
   std::vector<ConstWord> words;
   std::vector<ConstInput> consts;
