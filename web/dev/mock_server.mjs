@@ -193,7 +193,14 @@ const server = http.createServer((req, res) => {
   const url = new URL(req.url, 'http://localhost');
   if (url.pathname === '/api/info') return json(res, info);
   if (url.pathname === '/api/state') return json(res, state(plantTime()));
-  let p = path.normalize(decodeURIComponent(url.pathname)).replace(/^(\.\.[/\\])+/, '');
+  let decoded;
+  try {
+    decoded = decodeURIComponent(url.pathname);
+  } catch {
+    res.writeHead(400, { 'Content-Type': 'text/plain' }); // a bad % escape threw out of the handler
+    return res.end('bad path\n');
+  }
+  let p = path.normalize(decoded).replace(/^(\.\.[/\\])+/, '');
   if (p === '/' || p === '') p = '/index.html';
   const file = path.join(root, p);
   if (!file.startsWith(root)) return notFound(res);
