@@ -787,28 +787,38 @@ struct IfNode : StmtNode {
 template <class C>
 struct IfT : StmtNode {
   Flow Exec(Ctx& c) const override {
-    const Block& b = cond->Eval(c) ? then_b : else_b;
     if (chained) {  // the branch's last statement continues with our next: one tail jump
-      const StmtNode* first = b.empty() ? this->next : b.front().get();
-      return first ? first->Exec(c) : Flow::kNext;
+      return (cond->Eval(c) ? first_t : first_e)->Exec(c);
     }
+    const Block& b = cond->Eval(c) ? then_b : else_b;
     if (straight) {
       RunStraight(b, c);
       return this->Continue(c);
     }
-    return RunBlock(b, c);  // not chained itself: next is null
+    return RunBlock(b, c);  // not chained itself: next is End()
   }
   bool MayJump() const override { return !straight; }
   bool Chains() const override { return straight; }
   void SetNext(const StmtNode* n) override {
     this->next = n;
     if (chained) {
-      if (!then_b.empty()) then_b.back()->SetNext(n);
-      if (!else_b.empty()) else_b.back()->SetNext(n);
+      if (then_b.empty()) {
+        first_t = n;
+      } else {
+        then_b.back()->SetNext(n);
+      }
+      if (else_b.empty()) {
+        first_e = n;
+      } else {
+        else_b.back()->SetNext(n);
+      }
     }
   }
   std::unique_ptr<C> cond;
   Block then_b, else_b;
+  // chained: where each branch starts (our successor when the branch is empty)
+  const StmtNode* first_t = nullptr;
+  const StmtNode* first_e = nullptr;
   bool straight = false;  // neither block can EXIT/CONTINUE/RETURN
   bool chained = false;   // both blocks linked by Chain()
 };
@@ -825,9 +835,13 @@ StmtUP ExprOf<bool, Derived>::FuseIf(ExprUP& self, Block& t, Block& e) {
     const bool t_ok = Chain(n->then_b);
     const bool e_ok = Chain(n->else_b);
     if (t_ok != e_ok) {
-      for (StmtUP& s : t_ok ? n->then_b : n->else_b) s->SetNext(nullptr);
+      for (StmtUP& s : t_ok ? n->then_b : n->else_b) s->SetNext(StmtNode::End());
     }
     n->chained = t_ok && e_ok;
+    if (n->chained) {
+      n->first_t = n->then_b.empty() ? n->next : n->then_b.front().get();
+      n->first_e = n->else_b.empty() ? n->next : n->else_b.front().get();
+    }
   }
   return n;
 }

@@ -197,6 +197,7 @@ using AddrUP = std::unique_ptr<AddrNode>;
 enum class Flow : uint8_t { kNext, kExit, kContinue, kReturn };
 
 struct StmtNode {
+  StmtNode() : next(End()) {}
   virtual ~StmtNode() = default;
   virtual Flow Exec(Ctx& c) const = 0;
   /// True if Exec may return anything but Flow::kNext (EXIT/CONTINUE/RETURN inside).
@@ -204,12 +205,28 @@ struct StmtNode {
   /// True if Exec ends with `return Continue(c)`: a block of such nodes runs as a chain, each
   /// node tail-calling the next (one indirect jump per statement, no loop in the parent).
   virtual bool Chains() const { return false; }
-  Flow Continue(Ctx& c) const { return next ? next->Exec(c) : Flow::kNext; }
+  Flow Continue(Ctx& c) const { return next->Exec(c); }
   /// Links this node to the statement after it (a fused IF also links its branches' ends).
   virtual void SetNext(const StmtNode* n) { next = n; }
-  const StmtNode* next = nullptr;  // set by Chain() only; a chained block runs via RunChain
+  /// The statement after this one in a chained block (set by Chain() only; a chained block
+  /// runs via RunChain), else End(): never null, so Continue needs no test.
+  const StmtNode* next;
   uint32_t loc = 0;
+  /// Immutable shared end-of-chain node: Exec returns Flow::kNext.
+  static const StmtNode* End();
+
+ protected:
+  struct EndTag {};
+  explicit StmtNode(EndTag) : next(nullptr) {}
 };
+struct EndNode final : StmtNode {
+  EndNode() : StmtNode(EndTag{}) {}
+  Flow Exec(Ctx&) const override { return Flow::kNext; }
+};
+inline const StmtNode* StmtNode::End() {
+  static const EndNode end;
+  return &end;
+}
 using Block = std::vector<StmtUP>;
 
 inline bool MayJump(const Block& b) {
