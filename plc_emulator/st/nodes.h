@@ -410,6 +410,63 @@ struct StoreRealBin : StmtNode {
   Operand<R, KA> a;
   Operand<R, KB> b;
 };
+/// The value as rounded to R: keeps the compiler from contracting `(a * b) + c` into an FMA
+/// (the tree rounds after every operation).
+template <class R>
+inline R Rounded(R v) {
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+  __asm__("" : "+x"(v));
+#elif defined(__GNUC__) && defined(__aarch64__)
+  __asm__("" : "+w"(v));
+#else
+  volatile R t = v;
+  v = t;
+#endif
+  return v;
+}
+/// x := (a o1 b) o2 c, all three operands leaves, x a REAL of the running instance.
+template <ROp O1, ROp O2, Opd KA, Opd KB, Opd KC>
+struct StoreReal3 : StmtNode {
+  Flow Exec(Ctx& c) const override {
+    const float t = Rounded(RealOp<float, O1>(a.Get(c), b.Get(c)));
+    St<float>(c.self + off, RealOp<float, O2>(t, d.Get(c)));
+    return Continue(c);
+  }
+  bool Chains() const override { return true; }
+  uint32_t off = 0;
+  Operand<float, KA> a;
+  Operand<float, KB> b;
+  Operand<float, KC> d;
+};
+template <ROp O1, Opd KA, Opd KB>
+StmtUP MakeStoreReal3(int o2, bool c_const, uint32_t c_off, float c_val, uint32_t off,
+                      Operand<float, KA> a, Operand<float, KB> b) {
+  auto with_c = [&]<ROp O2>() -> StmtUP {
+    auto mk = [&]<Opd KC>(Operand<float, KC> d) -> StmtUP {
+      auto n = std::make_unique<StoreReal3<O1, O2, KA, KB, KC>>();
+      n->off = off;
+      n->a = a;
+      n->b = b;
+      n->d = d;
+      return n;
+    };
+    if (c_const) return mk(Operand<float, Opd::kConst>{c_val});
+    return mk(Operand<float, Opd::kSelf>{c_off});
+  };
+  switch (static_cast<ROp>(o2)) {
+    case ROp::kAdd:
+      return with_c.template operator()<ROp::kAdd>();
+    case ROp::kSub:
+      return with_c.template operator()<ROp::kSub>();
+    case ROp::kMul:
+      return with_c.template operator()<ROp::kMul>();
+    case ROp::kDiv:
+      return with_c.template operator()<ROp::kDiv>();
+    default:
+      return nullptr;
+  }
+}
+
 template <class R, ROp O, Opd KA = Opd::kNode, Opd KB = Opd::kNode>
 struct RealBin : ExprOf<R, RealBin<R, O, KA, KB>> {
   RealBin() = default;
@@ -419,7 +476,32 @@ struct RealBin : ExprOf<R, RealBin<R, O, KA, KB>> {
     const R y = b.Get(c);
     return RealOp<R, O>(x, y);
   }
+  StmtUP FuseStore3(int o2, bool c_const, uint32_t c_off, float c_val, uint32_t off) override {
+    if constexpr (std::is_same_v<R, float> && O != ROp::kPow && KA != Opd::kNode &&
+                  KB != Opd::kNode) {
+      return MakeStoreReal3<O, KA, KB>(o2, c_const, c_off, c_val, off, a, b);
+    } else {
+      (void)o2;
+      (void)c_const;
+      (void)c_off;
+      (void)c_val;
+      (void)off;
+      return nullptr;
+    }
+  }
   StmtUP FuseStore(int base, uint32_t off) override {
+    if constexpr (std::is_same_v<R, float> && O != ROp::kPow && KA == Opd::kNode &&
+                  KB != Opd::kNode) {
+      if (base == kSelfBase) {
+        StmtUP s;
+        if constexpr (KB == Opd::kConst) {
+          s = a.n->FuseStore3(static_cast<int>(O), true, 0, b.v, off);
+        } else {
+          s = a.n->FuseStore3(static_cast<int>(O), false, b.off, 0.0f, off);
+        }
+        if (s) return s;
+      }
+    }
     auto mk = [&]<int B>() -> StmtUP {
       auto s = std::make_unique<StoreRealBin<R, O, KA, KB, B>>();
       s->off = off;

@@ -134,6 +134,9 @@ struct ExprNode {
   /// Superinstruction hook: a statement storing this node's value at base+off in one step
   /// (target storage type == evaluation type), or null. May move the node's operands out.
   virtual StmtUP FuseStore(int base, uint32_t off);
+  /// Hook of a REAL `a o1 b` node with leaf operands: `x := (a o1 b) o2 c` as one statement
+  /// storing at self + off (c: the variable at self + c_off, or the constant c_val), or null.
+  virtual StmtUP FuseStore3(int o2, bool c_const, uint32_t c_off, float c_val, uint32_t off);
   /// Superinstruction hook of BOOL nodes: `IF self THEN t ELSE e END_IF` as one statement that
   /// evaluates this node's type statically (no virtual call for the condition), or null. On
   /// success takes ownership of *self (== this) and the blocks.
@@ -253,6 +256,7 @@ inline void RunChain(const Block& b, Ctx& c) {
 }
 
 inline StmtUP ExprNode::FuseStore(int, uint32_t) { return nullptr; }
+inline StmtUP ExprNode::FuseStore3(int, bool, uint32_t, float, uint32_t) { return nullptr; }
 inline StmtUP ExprNode::FuseIf(std::unique_ptr<ExprNode>&, std::vector<StmtUP>&,
                                std::vector<StmtUP>&) {
   return nullptr;
