@@ -99,7 +99,14 @@ struct Const : ExprOf<V, Const<V>> {
 };
 
 // ---- leaf operands folded into their parent (REAL/LREAL/BOOL superinstructions) ----
-enum class Opd : uint8_t { kNode, kSelf, kConst };
+struct NotB : ExprOf<bool, NotB> {
+  explicit NotB(ExprUP x) : a(std::move(x)) {}
+  bool Eval(Ctx& c) const { return !a->B(c); }
+  ExprUP a;
+};
+
+// kNotSelf: NOT of a BOOL variable of the running instance (BOOL operators only, ClassifyB).
+enum class Opd : uint8_t { kNode, kSelf, kConst, kNotSelf };
 template <class V, Opd K>
 struct Operand;
 template <class V>
@@ -111,6 +118,11 @@ template <class V>
 struct Operand<V, Opd::kSelf> {  // a variable of the running instance; storage type == V
   uint32_t off;
   V Get(Ctx& c) const { return Ld<V>(c.self + off); }
+};
+template <class V>
+struct Operand<V, Opd::kNotSelf> {  // V == bool
+  uint32_t off;
+  V Get(Ctx& c) const { return Ld<uint8_t>(c.self + off) == 0; }
 };
 template <class V>
 struct Operand<V, Opd::kConst> {
@@ -249,6 +261,9 @@ Operand<V, K> TakeOperand(ExprUP& n) {
     return Operand<V, K>{std::move(n)};
   } else if constexpr (K == Opd::kSelf) {
     return Operand<V, K>{static_cast<const SelfLoad<V>*>(n.get())->off};
+  } else if constexpr (K == Opd::kNotSelf) {
+    return Operand<V, K>{
+        static_cast<const SelfLoad<V>*>(static_cast<const NotB*>(n.get())->a.get())->off};
   } else {
     return Operand<V, K>{static_cast<const Const<V>*>(n.get())->v};
   }
@@ -625,21 +640,28 @@ struct BoolBin : ExprOf<bool, BoolBin<O, KA, KB>> {
   Operand<bool, KA> a;
   Operand<bool, KB> b;
 };
+/// Classify<bool> plus NOT of a BOOL variable of the running instance.
+inline Opd ClassifyB(const ExprNode* n) {
+  if (auto* k = dynamic_cast<const NotB*>(n); k && dynamic_cast<const SelfLoad<bool>*>(k->a.get()))
+    return Opd::kNotSelf;
+  return Classify<bool>(n);
+}
+template <class F>
+auto WithOpdB(Opd a, F&& f) {
+  if (a == Opd::kNotSelf) return f.template operator()<Opd::kNotSelf>();
+  return WithOpd(a, std::forward<F>(f));
+}
 template <BOp O>
 ExprUP MakeBoolBin(ExprUP x, ExprUP y) {
-  return WithOpd2(Classify<bool>(x.get()), Classify<bool>(y.get()),
-                  [&]<Opd KA, Opd KB>() -> ExprUP {
-                    auto n = std::make_unique<BoolBin<O, KA, KB>>();
-                    n->a = TakeOperand<bool, KA>(x);
-                    n->b = TakeOperand<bool, KB>(y);
-                    return n;
-                  });
+  return WithOpdB(ClassifyB(x.get()), [&]<Opd KA>() {
+    return WithOpdB(ClassifyB(y.get()), [&]<Opd KB>() -> ExprUP {
+      auto n = std::make_unique<BoolBin<O, KA, KB>>();
+      n->a = TakeOperand<bool, KA>(x);
+      n->b = TakeOperand<bool, KB>(y);
+      return n;
+    });
+  });
 }
-struct NotB : ExprOf<bool, NotB> {
-  explicit NotB(ExprUP x) : a(std::move(x)) {}
-  bool Eval(Ctx& c) const { return !a->B(c); }
-  ExprUP a;
-};
 
 // ---- selection ----
 template <class V, bool kMax, bool kU64>
