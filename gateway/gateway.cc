@@ -33,6 +33,11 @@ constexpr int kMaxCatchUpBurst = 50;  // steps per timer callback before yieldin
 constexpr size_t kReadBufferSize = 4 * kMaxAduSize;
 constexpr long kMaxLatencySamples = 10'000'000;
 
+// The plant's status word as bits; a value no uint32 holds (NaN, negative) counts as none.
+uint32_t StatusBits(double v) {
+  return v >= 0.0 && v <= 4294967295.0 ? static_cast<uint32_t>(v) : 0u;
+}
+
 std::chrono::nanoseconds Seconds(double s) {
   return std::chrono::nanoseconds(static_cast<int64_t>(std::llround(s * 1e9)));
 }
@@ -101,7 +106,8 @@ class Gateway::Impl : public WriteListener, public WebBackend {
   tcp::acceptor acceptor_;
   asio::steady_timer tick_;
   asio::steady_timer linger_;
-  asio::steady_timer sweep_;  // client timeouts
+  asio::steady_timer sweep_;         // client timeouts
+  asio::steady_timer accept_retry_;  // after a failed accept (e.g. out of descriptors)
   std::unique_ptr<asio::signal_set> signals_;
   RegisterImage image_;
   std::list<std::shared_ptr<Session>> sessions_;
@@ -309,6 +315,7 @@ Gateway::Impl::Impl(GatewayOptions options, std::unique_ptr<sim::PlantInterface>
       tick_(io_),
       linger_(io_),
       sweep_(io_),
+      accept_retry_(io_),
       image_(opt_.map),
       push_(io_) {
   if (!plant_) throw std::invalid_argument("gateway: no plant");
@@ -429,7 +436,14 @@ void Gateway::Impl::Run() {
 void Gateway::Impl::Accept() {
   acceptor_.async_accept([this](boost::system::error_code ec, tcp::socket socket) {
     if (ec) {
-      if (running_ && ec != asio::error::operation_aborted) Accept();
+      // The connection stays in the backlog (EMFILE, ENFILE, ENOBUFS): an immediate retry would
+      // fail again at once and spin the plant's thread, so wait a little.
+      if (running_ && ec != asio::error::operation_aborted) {
+        accept_retry_.expires_after(std::chrono::milliseconds(100));
+        accept_retry_.async_wait([this](boost::system::error_code wec) {
+          if (!wec && running_) Accept();
+        });
+      }
       return;
     }
     try {
@@ -552,7 +566,7 @@ void Gateway::Impl::StepOnce() {
   sim_time_s_ = sim::At(frame_, Signal::kSimTime);
   sim_time_atomic_ = sim_time_s_;
   sim::At(frame_, Signal::kSampleId) = static_cast<double>(n);
-  auto status = static_cast<uint32_t>(sim::At(frame_, Signal::kPlantStatus));
+  auto status = StatusBits(sim::At(frame_, Signal::kPlantStatus));
   status |= sim::kStatusRunning;
   if (safe_) status |= sim::kStatusSafeState;
   sim::At(frame_, Signal::kPlantStatus) = status;
@@ -672,7 +686,7 @@ std::string Gateway::Impl::StateHead() {
   status.modbus_clients = active_;
   status.web_clients = web_ ? web_->ws_clients() : 0;
   status.safe_state = safe_;
-  status.plant_status = static_cast<uint32_t>(sim::At(frame_, Signal::kPlantStatus));
+  status.plant_status = StatusBits(sim::At(frame_, Signal::kPlantStatus));
   return BuildStateHead(web_seq_, steps_, frame_, have_scene ? &scene : nullptr, image_, status);
 }
 
@@ -725,8 +739,10 @@ std::string Gateway::Impl::OnMessage(std::string_view text, const std::string& p
   // null stands for NaN (JSON has none), so it meets the same check as a NaN on Modbus.
   const double value =
       value_v && value_v->is_number() ? value_v->number : std::numeric_limits<double>::quiet_NaN();
+  // The name as the client sent it, cut: it is echoed in the ack and the events log.
+  const std::string shown = name.size() > 64 ? name.substr(0, 64) + "..." : name;
   const std::string what =
-      fmt::format("{} = {}", name.empty() ? "?" : name,
+      fmt::format("{} = {}", shown.empty() ? "?" : shown,
                   value_v && value_v->is_number() ? JsonNumber(value) : "null");
   if (!opt_.http_control)
     return refuse(what, "read-only view (start the gateway with --http-control)");
@@ -742,7 +758,7 @@ std::string Gateway::Impl::OnMessage(std::string_view text, const std::string& p
     allowed += (allowed.empty() ? "" : ", ") + re.name;
   }
   if (entry < 0) {
-    return refuse(what, fmt::format("\"{}\" is not an operator control (allowed: {})", name,
+    return refuse(what, fmt::format("\"{}\" is not an operator control (allowed: {})", shown,
                                     allowed.empty() ? "none in this map" : allowed));
   }
   std::string reason;
@@ -765,6 +781,7 @@ void Gateway::Impl::Shutdown(const std::string& why) {
   tick_.cancel();
   linger_.cancel();
   sweep_.cancel();
+  accept_retry_.cancel();
   push_.cancel();
   if (web_) web_->Stop();
   if (signals_) signals_->cancel(ec);

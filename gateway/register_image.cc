@@ -17,6 +17,11 @@ using config::Table;
 namespace {
 constexpr int kAddressSpace = 65536;  // 16-bit PDU addresses [AP 4.4]
 
+// " m" after a value in a refusal text, nothing for a unitless entry.
+std::string UnitSuffix(const config::RegisterEntry& e) {
+  return e.unit.empty() ? "" : " " + e.unit;
+}
+
 // bits_/regs_ slot of a table.
 int Slot(Table t) { return (t == Table::kCoil || t == Table::kInputRegister) ? 0 : 1; }
 }  // namespace
@@ -149,7 +154,8 @@ Exception RegisterImage::WriteHoldingRegisters(int addr, int n, const uint8_t* b
     const double v =
         config::DecodeEdge(e, std::span<const uint16_t>(&scratch_[e.address - addr], e.Width()));
     if (!(v >= e.min && v <= e.max)) {
-      *reason = fmt::format("{} = {} {} is outside [{}, {}]", e.name, v, e.unit, e.min, e.max);
+      *reason =
+          fmt::format("{} = {}{} is outside [{}, {}]", e.name, v, UnitSuffix(e), e.min, e.max);
       touched_.clear();
       return Exception::kIllegalDataValue;
     }
@@ -181,14 +187,14 @@ Exception RegisterImage::WriteEdge(int entry, double edge, std::string* reason) 
   const auto [lo, hi] = config::EdgeRange(e);
   if (edge < lo || edge > hi) {
     *reason = fmt::format("{} = {}{} is outside what {} can hold [{}, {}]", e.name, edge,
-                          e.unit.empty() ? "" : " " + e.unit, config::TypeName(e.type), lo, hi);
+                          UnitSuffix(e), config::TypeName(e.type), lo, hi);
     return Exception::kIllegalDataValue;
   }
   if (e.type != config::DataType::kReal && e.type != config::DataType::kLreal) {
     const double raw = (edge - e.offset) / e.scale;
     if (std::abs(raw - std::round(raw)) > 1e-9 * std::max(1.0, std::abs(raw))) {
       *reason = fmt::format("{} = {}{} is not a whole number of steps of {}", e.name, edge,
-                            e.unit.empty() ? "" : " " + e.unit, e.scale);
+                            UnitSuffix(e), e.scale);
       return Exception::kIllegalDataValue;
     }
   }

@@ -759,26 +759,25 @@ TEST(WebServerTest, BindFailureIsAClearError) {
   EXPECT_EQ(gw.http_port(), 0);
 }
 
-// The process out of file descriptors: the web listener's accept fails (EMFILE) with the
-// connection still in the backlog. Retrying at once fails at once, so the loop must wait
-// between tries rather than spin a core; once descriptors are free the client is served.
-TEST(WebServerTest, AcceptFailingForLackOfDescriptorsDoesNotSpinTheLoop) {
-  WebGateway g(WebOptions(ClockMode::kLockstep));  // lockstep, no WebSocket: an idle loop
-  ASSERT_EQ(Http(g.http(), "/api/info").status, 200);
+// The process out of file descriptors: a listener's accept fails (EMFILE) with the connection
+// still in the backlog. Retrying at once fails at once, so the loop must wait between tries
+// rather than spin a core; once descriptors are free the client is served. Returns the first
+// `reply_size` bytes of the reply to `request`, sent once descriptors are back.
+std::string AcceptWithoutDescriptors(uint16_t port, const std::string& request, size_t reply_size) {
   rlimit saved{};
-  ASSERT_EQ(getrlimit(RLIMIT_NOFILE, &saved), 0);
+  EXPECT_EQ(getrlimit(RLIMIT_NOFILE, &saved), 0);
   int highest = 0;
   for (const auto& e : std::filesystem::directory_iterator("/proc/self/fd")) {
     highest = std::max(highest, std::atoi(e.path().filename().c_str()));
   }
   rlimit low = saved;
   low.rlim_cur = std::min<rlim_t>(saved.rlim_cur, highest + 64);
-  ASSERT_EQ(setrlimit(RLIMIT_NOFILE, &low), 0);
+  EXPECT_EQ(setrlimit(RLIMIT_NOFILE, &low), 0);
   std::vector<int> fillers;
   for (int fd; (fd = dup(0)) >= 0;) fillers.push_back(fd);
   close(fillers.back());  // one left: the client's socket
   fillers.pop_back();
-  auto client = std::make_unique<RawSocket>(g.http());
+  auto client = std::make_unique<RawSocket>(port);
   const bool connected = client->ok();  // the kernel completes it; accept() then lacks an fd
   auto cpu_s = [] {
     rusage u{};
@@ -790,14 +789,33 @@ TEST(WebServerTest, AcceptFailingForLackOfDescriptorsDoesNotSpinTheLoop) {
   const double busy = cpu_s() - cpu0;
   for (int fd : fillers) close(fd);
   setrlimit(RLIMIT_NOFILE, &saved);
-  ASSERT_TRUE(connected);
+  EXPECT_TRUE(connected);
+  if (!connected) return "";
   std::printf("CPU while accept failed for 0.5 s: %.3f s\n", busy);
   EXPECT_LT(busy, 0.15);  // spinning costs the whole 0.5 s of a core
+  EXPECT_TRUE(client->Send(request.data(), request.size()));
+  std::string reply(reply_size, '\0');
+  EXPECT_TRUE(client->RecvAll(reinterpret_cast<uint8_t*>(reply.data()), reply_size, 3000));
+  return reply;
+}
+
+TEST(WebServerTest, AcceptFailingForLackOfDescriptorsDoesNotSpinTheLoop) {
+  WebGateway g(WebOptions(ClockMode::kLockstep));  // lockstep, no WebSocket: an idle loop
+  ASSERT_EQ(Http(g.http(), "/api/info").status, 200);
   const std::string req = "GET /api/info HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n";
-  ASSERT_TRUE(client->Send(req.data(), req.size()));
-  uint8_t head[12] = {};
-  ASSERT_TRUE(client->RecvAll(head, 12, 3000));  // served once descriptors are back
-  EXPECT_EQ(std::string(reinterpret_cast<char*>(head), 12), "HTTP/1.1 200");
+  EXPECT_EQ(AcceptWithoutDescriptors(g.http(), req, 12), "HTTP/1.1 200");
+}
+
+// The same for the Modbus listener: an FC03 read of one register is answered afterwards.
+TEST(WebServerTest, ModbusAcceptFailingForLackOfDescriptorsDoesNotSpinTheLoop) {
+  WebGateway g(WebOptions(ClockMode::kLockstep));
+  const uint8_t req[] = {0x00, 0x07, 0x00, 0x00, 0x00, 0x06, 0x01, 0x03, 0x00, 0x00, 0x00, 0x01};
+  const std::string reply =
+      AcceptWithoutDescriptors(g.port(), std::string(reinterpret_cast<const char*>(req), 12), 9);
+  ASSERT_EQ(reply.size(), 9u);
+  EXPECT_EQ(static_cast<uint8_t>(reply[1]), 0x07);  // transaction id echoed
+  EXPECT_EQ(static_cast<uint8_t>(reply[7]), 0x03);  // FC03, not an exception
+  EXPECT_EQ(static_cast<uint8_t>(reply[8]), 2);     // one register, two bytes
 }
 
 // Stopping the gateway with web connections in every state (WebSocket open and reading, open
