@@ -56,14 +56,17 @@ export class Charts {
       container.appendChild(box);
       const scales = { x: { time: false } };
       const axes = [{ label: 'plant time (s)', size: 36 }];
+      // Width of a y axis from its longest tick label (e.g. 197.105 m holding depth to a mm).
+      const fit = (min) => (u, values) =>
+        values ? Math.max(min, 14 + 7 * Math.max(...values.map((v) => String(v).length))) : min;
       if (def.twoAxes) {
         scales.m = { auto: true };
         scales.deg = { auto: true };
-        axes.push({ scale: 'm', label: 'm', size: 48 });
-        axes.push({ scale: 'deg', label: 'deg', side: 1, size: 48, grid: { show: false } });
+        axes.push({ scale: 'm', label: 'm', size: fit(48) });
+        axes.push({ scale: 'deg', label: 'deg', side: 1, size: fit(48), grid: { show: false } });
       } else {
         scales.y = { auto: true, dir: def.yDir || 1 };
-        axes.push({ scale: 'y', size: 56 });
+        axes.push({ scale: 'y', size: fit(56) });
       }
       const opts = {
         title: def.title,
