@@ -82,8 +82,8 @@ void ToyPlant(FakeModbusServer& server) {
   });
 }
 
-TEST(ScanRuntime, LockstepLoopFollowsClosedFormAndBatchesRequests) {
-  FakeModbusServer server;
+// The P controller on the toy plant in lockstep for `cycles` cycles, `pace` x real time.
+RuntimeReport RunToyLockstep(FakeModbusServer& server, int cycles, double pace = 0.0) {
   ToyPlant(server);
   FakeProgram prog = PController();
   ModbusTcpOptions mo;
@@ -92,12 +92,16 @@ TEST(ScanRuntime, LockstepLoopFollowsClosedFormAndBatchesRequests) {
   RuntimeOptions opt;
   opt.cycle_s = kCycleS;
   opt.lockstep = true;
-  opt.max_cycles = 300;
-  std::vector<std::string> log;
-  ScanRuntime rt(prog, BuildIoPlan(Bindings(), SpecsFromMap(Map()), "map", prog), io, opt,
-                 [&](const std::string& s) { log.push_back(s); });
+  opt.pace = pace;
+  opt.max_cycles = cycles;
+  ScanRuntime rt(prog, BuildIoPlan(Bindings(), SpecsFromMap(Map()), "map", prog), io, opt);
   std::atomic<bool> stop{false};
-  const RuntimeReport rep = rt.Run(stop);
+  return rt.Run(stop);
+}
+
+TEST(ScanRuntime, LockstepLoopFollowsClosedFormAndBatchesRequests) {
+  FakeModbusServer server;
+  const RuntimeReport rep = RunToyLockstep(server, 300);
   EXPECT_EQ(rep.cycles, 300);
   EXPECT_EQ(rep.scans, 300);
   EXPECT_EQ(rep.overruns, 0);
@@ -119,24 +123,12 @@ TEST(ScanRuntime, LockstepLoopFollowsClosedFormAndBatchesRequests) {
 // 0.25 s of wall time, and the result is the same closed form as flat out.
 TEST(ScanRuntime, PacedLockstepRunsNoFasterThanAskedAndKeepsTheResult) {
   FakeModbusServer server;
-  ToyPlant(server);
-  FakeProgram prog = PController();
-  ModbusTcpOptions mo;
-  mo.port = server.port();
-  ModbusTcpTransport io(mo);
-  RuntimeOptions opt;
-  opt.cycle_s = kCycleS;
-  opt.lockstep = true;
-  opt.pace = 2.0;
-  opt.max_cycles = 50;
-  ScanRuntime rt(prog, BuildIoPlan(Bindings(), SpecsFromMap(Map()), "map", prog), io, opt);
-  std::atomic<bool> stop{false};
   const auto t0 = std::chrono::steady_clock::now();
-  const RuntimeReport rep = rt.Run(stop);
+  const RuntimeReport rep = RunToyLockstep(server, 50, 2.0);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(rep.cycles, 50);
-  EXPECT_GE(wall_s, 49 * kCycleS / opt.pace);
+  EXPECT_GE(wall_s, 49 * kCycleS / 2.0);
   const double expected =
       kSetpoint - kSetpoint * std::pow(1 - kGainPctPerM * kSpeedMps * kCycleS / 100, 50);
   EXPECT_NEAR(ServerValue(server, "manifold_depth"), expected, 1e-3);
