@@ -64,8 +64,8 @@ async function startGateway(clock, extra = [], scenario = SCENARIO) {
   return { gw, mb, http, base };
 }
 
-async function openView(browser, base) {
-  const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+async function openView(browser, base, { viewport = { width: 1280, height: 720 }, query = '' } = {}) {
+  const page = await browser.newPage({ viewport });
   const errors = [];
   page.on('pageerror', (e) => errors.push(`pageerror: ${e.message}`));
   page.on('console', (m) => m.type() === 'error' && errors.push(`console: ${m.text()}`));
@@ -79,7 +79,7 @@ async function openView(browser, base) {
   const foreign = [];
   page.on('request', (r) => !r.url().startsWith(base.replace(/\/$/, '')) &&
     !r.url().startsWith('ws://127.0.0.1') && !r.url().startsWith('data:') && foreign.push(r.url()));
-  await page.goto(base, { waitUntil: 'load' });
+  await page.goto(base + query, { waitUntil: 'load' });
   await page.waitForFunction(() => window.hilsView && window.hilsView.stateCount > 3 &&
     (window.hilsView.sceneReady || window.hilsView.webglError), null, { timeout: 30000 });
   const webglError = await page.evaluate(() => window.hilsView.webglError);
@@ -247,7 +247,9 @@ async function phaseRealtime(browser, out) {
   fs.writeFileSync(scenario, yaml.replace(/ramp_s: 20\.0/, 'ramp_s: 0.0'));
   const g = await startGateway('realtime', ['--heartbeat-timeout-ms', '0'], scenario);
   try {
-    const v = await openView(browser, g.base);
+    // A smaller picture at pixel ratio 0.5 (the page's ?pr= override): software GL then leaves
+    // the realtime gateway, on the same 2 cores, the CPU it needs to push on time.
+    const v = await openView(browser, g.base, { viewport: { width: 960, height: 540 }, query: '?pr=0.5' });
     await sleep(500);
     // Counted in the page (count and clock read together there): the driver's own frame events
     // arrive in bursts when software GL keeps the browser busy, so their arrival times are not
