@@ -34,16 +34,17 @@ if(WEB_OUT STREQUAL CMAKE_CURRENT_BINARY_DIR)
 endif()
 
 # npm ci (when node_modules does not match the lock file) and vite build, under a lock that
-# every build dir shares: they all install into the one web/node_modules (build_web.cmake).
+# every build dir shares: they all install into the one web/node_modules (cmake/npm_ci.cmake).
 file(GLOB_RECURSE WEB_SOURCES CONFIGURE_DEPENDS ${WEB_SRC}/src/* ${WEB_SRC}/public/*)
 set(VITE_STAMP ${CMAKE_CURRENT_BINARY_DIR}/vite_build.stamp)
 add_custom_command(
   OUTPUT ${VITE_STAMP}
-  COMMAND ${CMAKE_COMMAND} -DWEB_SRC=${WEB_SRC} -DWEB_OUT=${WEB_OUT} -DNPM=${NPM} -DNPX=${NPX}
-          -P ${WEB_SRC}/build_web.cmake
+  COMMAND ${CMAKE_COMMAND} -DDIR=${WEB_SRC} -DVITE_OUT=${WEB_OUT} -DNPM=${NPM} -DNPX=${NPX}
+          -P ${CMAKE_SOURCE_DIR}/cmake/npm_ci.cmake
   COMMAND ${CMAKE_COMMAND} -E touch ${VITE_STAMP}
   DEPENDS ${WEB_SOURCES} ${WEB_SRC}/index.html ${WEB_SRC}/vite.config.js
-          ${WEB_SRC}/package.json ${WEB_SRC}/package-lock.json ${WEB_SRC}/build_web.cmake
+          ${WEB_SRC}/package.json ${WEB_SRC}/package-lock.json
+          ${CMAKE_SOURCE_DIR}/cmake/npm_ci.cmake
   WORKING_DIRECTORY ${WEB_SRC}
   COMMENT "web: npm ci if needed, vite build -> ${WEB_OUT}"
   VERBATIM)

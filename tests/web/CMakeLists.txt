@@ -19,11 +19,11 @@ if(NOT EXISTS ${HILS_CHROMIUM})
 endif()
 
 # playwright-core into tests/web/node_modules (gitignored), by npm ci when it does not match the
-# lock file; a cheap check on every build (npm_ci.cmake: shared by all build dirs, under a lock).
+# lock file; a cheap check on every build (cmake/npm_ci.cmake: shared by all build dirs, locked).
 add_custom_target(
   web_test_deps ALL
   COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR} -DNPM=${HILS_NPM}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/npm_ci.cmake
+          -P ${CMAKE_SOURCE_DIR}/cmake/npm_ci.cmake
   VERBATIM)
 
 set(HILS_WEB_ARTIFACTS ${CMAKE_BINARY_DIR}/test-artifacts/web)
