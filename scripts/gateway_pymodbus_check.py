@@ -21,32 +21,13 @@ except ImportError as e:  # pragma: no cover
     print(f"skip: {e}", file=sys.stderr)
     sys.exit(2)
 
+from regmap_words import FMT, WIDTH, bytes_to_words, words_to_bytes  # noqa: E402  (same folder)
+
 # edge = si * factor
 UNITS = {"": 1.0, "1": 1.0, "%": 100.0, "s": 1.0, "ms": 1e3, "m": 1.0, "mm": 1e3, "cm": 1e2,
          "m/s": 1.0, "mm/s": 1e3, "m/min": 60.0, "rad": 1.0, "mrad": 1e3,
          "deg": 180.0 / math.pi, "rad/s": 1.0, "deg/s": 180.0 / math.pi, "N": 1.0, "kN": 1e-3,
          "MN": 1e-6, "Pa": 1.0, "kPa": 1e-3, "bar": 1e-5, "MPa": 1e-6}
-WIDTH = {"BOOL": 1, "INT": 1, "UINT": 1, "DINT": 2, "UDINT": 2, "REAL": 2, "LREAL": 4}
-FMT = {"INT": ">h", "UINT": ">H", "DINT": ">i", "UDINT": ">I", "REAL": ">f", "LREAL": ">d"}
-
-
-def words_to_bytes(words, order):
-    """Registers as sent -> big-endian value bytes, undoing the word order."""
-    if order in ("CDAB", "DCBA"):
-        words = list(reversed(words))
-    raw = b"".join(struct.pack(">H", w) for w in words)
-    if order in ("BADC", "DCBA"):
-        raw = b"".join(raw[i:i + 2][::-1] for i in range(0, len(raw), 2))
-    return raw
-
-
-def bytes_to_words(raw, order):
-    if order in ("BADC", "DCBA"):
-        raw = b"".join(raw[i:i + 2][::-1] for i in range(0, len(raw), 2))
-    words = [struct.unpack(">H", raw[i:i + 2])[0] for i in range(0, len(raw), 2)]
-    if order in ("CDAB", "DCBA"):
-        words = list(reversed(words))
-    return words
 
 
 def decode(e, words):

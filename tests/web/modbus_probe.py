@@ -11,6 +11,7 @@ Exit 2 if pymodbus or yaml is missing (the caller skips), 1 on a connection or M
 """
 import argparse
 import json
+import os
 import struct
 import sys
 import time
@@ -22,26 +23,8 @@ except ImportError as e:  # pragma: no cover
     print(f"skip: {e}", file=sys.stderr)
     sys.exit(2)
 
-WIDTH = {"BOOL": 1, "INT": 1, "UINT": 1, "DINT": 2, "UDINT": 2, "REAL": 2, "LREAL": 4}
-FMT = {"INT": ">h", "UINT": ">H", "DINT": ">i", "UDINT": ">I", "REAL": ">f", "LREAL": ">d"}
-
-
-def words_to_bytes(words, order):
-    if order in ("CDAB", "DCBA"):
-        words = list(reversed(words))
-    raw = b"".join(struct.pack(">H", w) for w in words)
-    if order in ("BADC", "DCBA"):
-        raw = b"".join(raw[i:i + 2][::-1] for i in range(0, len(raw), 2))
-    return raw
-
-
-def bytes_to_words(raw, order):
-    if order in ("BADC", "DCBA"):
-        raw = b"".join(raw[i:i + 2][::-1] for i in range(0, len(raw), 2))
-    words = [struct.unpack(">H", raw[i:i + 2])[0] for i in range(0, len(raw), 2)]
-    if order in ("CDAB", "DCBA"):
-        words = list(reversed(words))
-    return words
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+from regmap_words import FMT, WIDTH, bytes_to_words, words_to_bytes  # noqa: E402
 
 
 def decode(e, words):
