@@ -1623,7 +1623,23 @@ class Compiler {
     TExpr r;
     r.is_const = true;
     r.loc = loc;
-    auto cmp_result = [&](bool v) {
+    // A comparison of two literals folds to a BOOL constant; nullopt for other operators.
+    const auto fold_cmp = [&](auto x, auto y) -> std::optional<TExpr> {
+      bool v;
+      if (op == "=")
+        v = x == y;
+      else if (op == "<>")
+        v = x != y;
+      else if (op == "<")
+        v = x < y;
+      else if (op == ">")
+        v = x > y;
+      else if (op == "<=")
+        v = x <= y;
+      else if (op == ">=")
+        v = x >= y;
+      else
+        return std::nullopt;
       TExpr c;
       c.type = bool_t_;
       c.is_const = true;
@@ -1633,6 +1649,7 @@ class Compiler {
     if (a.lit_real || b.lit_real) {
       double x = a.lit_real ? a.rval : static_cast<double>(a.ival);
       double y = b.lit_real ? b.rval : static_cast<double>(b.ival);
+      if (auto c = fold_cmp(x, y)) return std::move(*c);
       r.lit_real = true;
       if (op == "+")
         r.rval = x + y;
@@ -1644,23 +1661,12 @@ class Compiler {
         r.rval = x / y;
       else if (op == "**")
         r.rval = std::pow(x, y);
-      else if (op == "=")
-        return cmp_result(x == y);
-      else if (op == "<>")
-        return cmp_result(x != y);
-      else if (op == "<")
-        return cmp_result(x < y);
-      else if (op == ">")
-        return cmp_result(x > y);
-      else if (op == "<=")
-        return cmp_result(x <= y);
-      else if (op == ">=")
-        return cmp_result(x >= y);
       else
         Fail(loc, "ST034", "operator '" + op + "' not defined for real literals");
       return r;
     }
     const I128 x = a.ival, y = b.ival;
+    if (auto c = fold_cmp(x, y)) return std::move(*c);
     const I128 lim = static_cast<I128>(1) << 64;
     if (op == "+")
       r.ival = x + y;
@@ -1691,18 +1697,6 @@ class Compiler {
       r.ival = x | y;
     else if (op == "XOR")
       r.ival = x ^ y;
-    else if (op == "=")
-      return cmp_result(x == y);
-    else if (op == "<>")
-      return cmp_result(x != y);
-    else if (op == "<")
-      return cmp_result(x < y);
-    else if (op == ">")
-      return cmp_result(x > y);
-    else if (op == "<=")
-      return cmp_result(x <= y);
-    else if (op == ">=")
-      return cmp_result(x >= y);
     if (r.ival >= lim || r.ival <= -lim) Fail(loc, "ST056", "constant too large");
     return r;
   }

@@ -482,6 +482,18 @@ StmtUP MakeStoreReal3(int o2, bool c_const, uint32_t c_off, float c_val, uint32_
   }
 }
 
+/// A binary node N<KA, KB> (members a, b) over two operands of type V, each folded in as a
+/// leaf (instance variable or constant) where it is one. `make` is a template lambda
+/// <Opd KA, Opd KB>() returning std::unique_ptr<N<KA, KB>>.
+template <class V, class Make>
+ExprUP MakeLeafBin(ExprUP x, ExprUP y, Make make) {
+  return WithOpd2(Classify<V>(x.get()), Classify<V>(y.get()), [&]<Opd KA, Opd KB>() -> ExprUP {
+    auto n = make.template operator()<KA, KB>();
+    n->a = TakeOperand<V, KA>(x);
+    n->b = TakeOperand<V, KB>(y);
+    return n;
+  });
+}
 template <class R, ROp O, Opd KA = Opd::kNode, Opd KB = Opd::kNode>
 struct RealBin : ExprOf<R, RealBin<R, O, KA, KB>> {
   RealBin() = default;
@@ -533,12 +545,8 @@ struct RealBin : ExprOf<R, RealBin<R, O, KA, KB>> {
 };
 template <class R, ROp O>
 ExprUP MakeRealBin(ExprUP x, ExprUP y) {
-  return WithOpd2(Classify<R>(x.get()), Classify<R>(y.get()), [&]<Opd KA, Opd KB>() -> ExprUP {
-    auto n = std::make_unique<RealBin<R, O, KA, KB>>();
-    n->a = TakeOperand<R, KA>(x);
-    n->b = TakeOperand<R, KB>(y);
-    return n;
-  });
+  return MakeLeafBin<R>(std::move(x), std::move(y),
+                        []<Opd KA, Opd KB>() { return std::make_unique<RealBin<R, O, KA, KB>>(); });
 }
 template <class R>
 struct NegR : ExprOf<R, NegR<R>> {
@@ -620,12 +628,8 @@ struct CmpR : ExprOf<bool, CmpR<R, O, KA, KB>> {
 };
 template <class R, COp O>
 ExprUP MakeCmpR(ExprUP x, ExprUP y) {
-  return WithOpd2(Classify<R>(x.get()), Classify<R>(y.get()), [&]<Opd KA, Opd KB>() -> ExprUP {
-    auto n = std::make_unique<CmpR<R, O, KA, KB>>();
-    n->a = TakeOperand<R, KA>(x);
-    n->b = TakeOperand<R, KB>(y);
-    return n;
-  });
+  return MakeLeafBin<R>(std::move(x), std::move(y),
+                        []<Opd KA, Opd KB>() { return std::make_unique<CmpR<R, O, KA, KB>>(); });
 }
 enum class BOp { kAnd, kOr, kXor };
 template <BOp O, Opd KA = Opd::kNode, Opd KB = Opd::kNode>
