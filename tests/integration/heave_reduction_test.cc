@@ -52,13 +52,7 @@ INSTANTIATE_TEST_SUITE_P(Paper, HeaveReduction,
                          ::testing::Values(Case{"case_1-1", 160, 98.3, 98.3},
                                            Case{"case_1-2", 160, 99.4, 99.0},
                                            Case{"case_1-3", 160, 99.4, 98.5}),
-                         [](const auto& info) {
-                           std::string n = info.param.name;
-                           for (char& ch : n) {
-                             if (ch == '-') ch = '_';
-                           }
-                           return n;
-                         });
+                         testing::CaseParamName());
 
 }  // namespace
 }  // namespace hils

@@ -13,6 +13,8 @@
 #include <string>
 #include <thread>
 
+#include <gtest/gtest.h>
+
 #include "gateway/gateway.h"
 #include "gateway/register_image.h"
 #include "plc_emulator/runtime/register_map_specs.h"
@@ -41,6 +43,18 @@ inline double JsonNumber(const std::string& text, const std::string& key) {
   if (at == std::string::npos) return NAN;
   return std::strtod(text.c_str() + at + key.size() + 3, nullptr);
 }
+
+/// gtest parameter name of a case parameter with a `name` member: "case_1-3" -> "case_1_3".
+struct CaseParamName {
+  template <class P>
+  std::string operator()(const ::testing::TestParamInfo<P>& info) const {
+    std::string n = info.param.name;
+    for (char& ch : n) {
+      if (ch == '-') ch = '_';
+    }
+    return n;
+  }
+};
 
 /// A fresh temporary folder for one run's results.
 inline std::string TempDir(const std::string& name) {

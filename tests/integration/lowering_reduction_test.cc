@@ -35,13 +35,7 @@ TEST_P(LoweringReduction, VelocityErrorReducedBy95Percent) {
 INSTANTIATE_TEST_SUITE_P(Paper, LoweringReduction,
                          ::testing::Values(Case{"case_2-1", 160}, Case{"case_2-2", 160},
                                            Case{"case_2-3", 160}),
-                         [](const auto& info) {
-                           std::string n = info.param.name;
-                           for (char& ch : n) {
-                             if (ch == '-') ch = '_';
-                           }
-                           return n;
-                         });
+                         testing::CaseParamName());
 
 }  // namespace
 }  // namespace hils
