@@ -52,6 +52,10 @@ std::pair<std::string, uint16_t> ParseListen(const std::string& s) {
   if (host.empty() || port.empty() || *end != '\0' || p < 0 || p > 65535) {
     throw std::invalid_argument(fmt::format("bad listen address \"{}\" (want HOST:PORT)", s));
   }
+  // "[::1]:1502": the brackets only delimit an IPv6 address from the port.
+  if (host.size() > 2 && host.front() == '[' && host.back() == ']') {
+    return {host.substr(1, host.size() - 2), static_cast<uint16_t>(p)};
+  }
   return {host, static_cast<uint16_t>(p)};
 }
 
@@ -364,10 +368,7 @@ Gateway::Impl::Impl(GatewayOptions options, std::unique_ptr<sim::PlantInterface>
       throw std::invalid_argument(
           fmt::format("bad web view address \"{}\" (want HOST:PORT)", opt_.http_listen));
     }
-    auto [host, http_port] = ParseListen(opt_.http_listen);
-    if (host.size() > 2 && host.front() == '[' && host.back() == ']') {
-      host = host.substr(1, host.size() - 2);
-    }
+    const auto [host, http_port] = ParseListen(opt_.http_listen);
     WebServerOptions w;
     w.address = host;
     w.port = http_port;

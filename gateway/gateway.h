@@ -117,7 +117,8 @@ class Gateway {
   uint16_t http_port_ = 0;
 };
 
-/// Parses "HOST:PORT" or "HOST" (port 1502). Throws std::invalid_argument.
+/// Parses "HOST:PORT", "[IPV6]:PORT" (brackets dropped) or "HOST" (port 1502). Throws
+/// std::invalid_argument.
 std::pair<std::string, uint16_t> ParseListen(const std::string& s);
 
 }  // namespace hils::gateway

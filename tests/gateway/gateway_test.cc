@@ -410,3 +410,20 @@ TEST(GatewayTest, SigintStopsCleanlyAndKeepsTheRecording) {
 
 }  // namespace
 }  // namespace hils::gateway::testing
+
+namespace hils::gateway {
+namespace {
+
+// One parser for the Modbus and the web listen addresses: an IPv6 address loses its brackets.
+TEST(ParseListenTest, HostPortBracketedIpv6AndErrors) {
+  EXPECT_EQ(ParseListen("127.0.0.1:1502"),
+            std::make_pair(std::string("127.0.0.1"), uint16_t{1502}));
+  EXPECT_EQ(ParseListen("localhost"), std::make_pair(std::string("localhost"), uint16_t{1502}));
+  EXPECT_EQ(ParseListen("[::1]:8080"), std::make_pair(std::string("::1"), uint16_t{8080}));
+  EXPECT_THROW(ParseListen("127.0.0.1:70000"), std::invalid_argument);
+  EXPECT_THROW(ParseListen(":1502"), std::invalid_argument);
+  EXPECT_THROW(ParseListen("127.0.0.1:x"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace hils::gateway
