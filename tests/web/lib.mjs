@@ -135,35 +135,60 @@ export async function until(fn, what, timeoutMs = 15000, everyMs = 100) {
   throw new Error(`timed out after ${timeoutMs} ms waiting for ${what} (last: ${last})`);
 }
 
-/// Pixel statistics of a PNG, decoded by the browser in a blank page of its own (so the page
-/// under test cannot influence them): size, number of distinct colours (RGB quantised to 5 bits)
-/// and the fraction of pixels that differ from the most frequent colour (the background).
-export async function pngStats(browser, png) {
+/// Runs `fn` in a blank page of its own (so the page under test cannot influence it) with the
+/// PNGs as base64 strings; in there `window.loadPng(b64)` decodes one into RGBA bytes
+/// ({width, height, data}).
+async function inPngPage(browser, fn, pngs) {
   const page = await browser.newPage();
   try {
-    return await page.evaluate(async (b64) => {
-      const img = new Image();
-      img.src = `data:image/png;base64,${b64}`;
-      await img.decode();
-      const c = document.createElement('canvas');
-      c.width = img.width;
-      c.height = img.height;
-      const g = c.getContext('2d');
-      g.drawImage(img, 0, 0);
-      const d = g.getImageData(0, 0, c.width, c.height).data;
-      const counts = new Map();
-      for (let i = 0; i < d.length; i += 4) {
-        const k = ((d[i] >> 3) << 10) | ((d[i + 1] >> 3) << 5) | (d[i + 2] >> 3);
-        counts.set(k, (counts.get(k) || 0) + 1);
-      }
-      let top = 0;
-      for (const v of counts.values()) top = Math.max(top, v);
-      const n = d.length / 4;
-      return { width: c.width, height: c.height, colours: counts.size, nonBackground: 1 - top / n };
-    }, png.toString('base64'));
+    await page.evaluate(() => {
+      window.loadPng = async (b64) => {
+        const img = new Image();
+        img.src = `data:image/png;base64,${b64}`;
+        await img.decode();
+        const c = document.createElement('canvas');
+        c.width = img.width;
+        c.height = img.height;
+        const g = c.getContext('2d');
+        g.drawImage(img, 0, 0);
+        return { width: c.width, height: c.height, data: g.getImageData(0, 0, c.width, c.height).data };
+      };
+    });
+    return await page.evaluate(fn, pngs.map((p) => p.toString('base64')));
   } finally {
     await page.close();
   }
+}
+
+/// Pixel statistics of a PNG: size, number of distinct colours (RGB quantised to 5 bits) and the
+/// fraction of pixels that differ from the most frequent colour (the background).
+export async function pngStats(browser, png) {
+  return inPngPage(browser, async ([b64]) => {
+    const { width, height, data: d } = await window.loadPng(b64);
+    const counts = new Map();
+    for (let i = 0; i < d.length; i += 4) {
+      const k = ((d[i] >> 3) << 10) | ((d[i + 1] >> 3) << 5) | (d[i + 2] >> 3);
+      counts.set(k, (counts.get(k) || 0) + 1);
+    }
+    let top = 0;
+    for (const v of counts.values()) top = Math.max(top, v);
+    const n = d.length / 4;
+    return { width, height, colours: counts.size, nonBackground: 1 - top / n };
+  }, [png]);
+}
+
+/// Fraction of pixels that differ (any channel by > 8) between two equal-size PNGs.
+export async function pixelChange(browser, a, b) {
+  return inPngPage(browser, async ([a64, b64]) => {
+    const x = (await window.loadPng(a64)).data, y = (await window.loadPng(b64)).data;
+    if (x.length !== y.length) return 1;
+    let n = 0;
+    for (let i = 0; i < x.length; i += 4) {
+      if (Math.abs(x[i] - y[i]) > 8 || Math.abs(x[i + 1] - y[i + 1]) > 8 ||
+        Math.abs(x[i + 2] - y[i + 2]) > 8) ++n;
+    }
+    return n / (x.length / 4);
+  }, [a, b]);
 }
 
 export function artifactDir(name) {

@@ -18,7 +18,8 @@ import os from 'node:os';
 import path from 'node:path';
 
 import {
-  artifactDir, env, fail, freePort, launch, log, pngStats, requireTools, run, sleep, start, until,
+  artifactDir, env, fail, freePort, launch, log, pixelChange, pngStats, requireTools, run, sleep,
+  start, until,
 } from './lib.mjs';
 
 const SCENARIO = 'config/scenarios/case_1-3.yaml';
@@ -295,36 +296,6 @@ async function phaseRealtime(browser, out) {
   } finally {
     await g.gw.stop();
     fs.rmSync(tmp, { recursive: true, force: true });
-  }
-}
-
-// Fraction of pixels that differ (any channel by > 8) between two equal-size PNGs.
-async function pixelChange(browser, a, b) {
-  const page = await browser.newPage();
-  try {
-    return await page.evaluate(async ([a64, b64]) => {
-      const load = async (s) => {
-        const img = new Image();
-        img.src = `data:image/png;base64,${s}`;
-        await img.decode();
-        const c = document.createElement('canvas');
-        c.width = img.width;
-        c.height = img.height;
-        const g = c.getContext('2d');
-        g.drawImage(img, 0, 0);
-        return g.getImageData(0, 0, c.width, c.height).data;
-      };
-      const [x, y] = [await load(a64), await load(b64)];
-      if (x.length !== y.length) return 1;
-      let n = 0;
-      for (let i = 0; i < x.length; i += 4) {
-        if (Math.abs(x[i] - y[i]) > 8 || Math.abs(x[i + 1] - y[i + 1]) > 8 ||
-          Math.abs(x[i + 2] - y[i + 2]) > 8) ++n;
-      }
-      return n / (x.length / 4);
-    }, [a.toString('base64'), b.toString('base64')]);
-  } finally {
-    await page.close();
   }
 }
 
