@@ -30,7 +30,10 @@ struct CliRun {
 
 // Runs hils with `args`; with `interrupt_when`, sends SIGINT once that file exists (+0.3 s).
 CliRun Hils(const std::vector<std::string>& args, const std::string& interrupt_when = "") {
-  const std::string err_path = testing::TempDir() + "/hils_stderr.txt";
+  // Per process and run: ctest runs the tests of this file as parallel processes.
+  static int runs = 0;
+  const std::string err_path = testing::TempDir() + "/hils_stderr_" + std::to_string(getpid()) +
+                               "_" + std::to_string(++runs) + ".txt";
   const pid_t pid = fork();
   if (pid == 0) {
     std::freopen(err_path.c_str(), "w", stderr);
@@ -56,6 +59,8 @@ CliRun Hils(const std::vector<std::string>& args, const std::string& interrupt_w
   std::stringstream ss;
   ss << f.rdbuf();
   r.err = ss.str();
+  f.close();
+  fs::remove(err_path);
   return r;
 }
 

@@ -809,6 +809,12 @@ TEST(WebServerTest, AcceptFailingForLackOfDescriptorsDoesNotSpinTheLoop) {
 // The same for the Modbus listener: an FC03 read of one register is answered afterwards.
 TEST(WebServerTest, ModbusAcceptFailingForLackOfDescriptorsDoesNotSpinTheLoop) {
   WebGateway g(WebOptions(ClockMode::kLockstep));
+  {  // the loop is up and has served once before descriptors run out (as in the web case)
+    Client c(g.port());
+    uint16_t r = 0;
+    ASSERT_TRUE(c.connected());
+    ASSERT_EQ(modbus_read_registers(c.ctx(), 0, 1, &r), 1);
+  }
   const uint8_t req[] = {0x00, 0x07, 0x00, 0x00, 0x00, 0x06, 0x01, 0x03, 0x00, 0x00, 0x00, 0x01};
   const std::string reply =
       AcceptWithoutDescriptors(g.port(), std::string(reinterpret_cast<const char*>(req), 12), 9);
