@@ -28,6 +28,7 @@ add_compile_definitions(HILS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_compile_definitions(HILS_WEB_ROOT="${CMAKE_BINARY_DIR}/web")
 
 include(cmake/HilsTest.cmake)
+include(cmake/NodeToolchain.cmake)
 
 add_subdirectory(config)
 add_subdirectory(sim)

@@ -9,3 +9,10 @@ function(hils_add_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
+
+# hils_add_missing_dependency_test(name why): stands in for a test whose tool is missing, so the
+# hole shows by name: a skip (77) on a developer's machine, a failure when CI=true.
+function(hils_add_missing_dependency_test name why)
+  add_test(NAME ${name} COMMAND ${CMAKE_SOURCE_DIR}/scripts/missing_dependency.sh "${why}")
+  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77)
+endfunction()

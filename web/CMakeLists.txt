@@ -10,20 +10,10 @@ if(NOT HILS_BUILD_WEB)
   return()
 endif()
 
-find_program(NPM npm)
-find_program(NPX npx)
-find_program(NODE node)
-if(NOT NPM OR NOT NPX OR NOT NODE)
-  message(WARNING "npm/node not found: the live web view is not built "
+# node and npm: cmake/NodeToolchain.cmake (the pinned pair in toolchain/node, else PATH's).
+if(HILS_NODE_MISSING)
+  message(WARNING "${HILS_NODE_MISSING}: the live web view is not built "
                   "(hils gateway --http serves its fallback page)")
-  return()
-endif()
-execute_process(COMMAND ${NODE} --version OUTPUT_VARIABLE _node_version
-                OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _node_rc)
-string(REGEX REPLACE "^v" "" _node_version "${_node_version}")
-# vite 8 needs node 20.19+ (or 22.12+).
-if(NOT _node_rc EQUAL 0 OR _node_version VERSION_LESS 20.19)
-  message(WARNING "node ${_node_version} is older than 20.19: the live web view is not built")
   return()
 endif()
 
@@ -39,7 +29,7 @@ file(GLOB_RECURSE WEB_SOURCES CONFIGURE_DEPENDS ${WEB_SRC}/src/* ${WEB_SRC}/publ
 set(VITE_STAMP ${CMAKE_CURRENT_BINARY_DIR}/vite_build.stamp)
 add_custom_command(
   OUTPUT ${VITE_STAMP}
-  COMMAND ${CMAKE_COMMAND} -DDIR=${WEB_SRC} -DVITE_OUT=${WEB_OUT} -DNPM=${NPM} -DNPX=${NPX}
+  COMMAND ${CMAKE_COMMAND} -DDIR=${WEB_SRC} -DVITE_OUT=${WEB_OUT} -DNODE=${HILS_NODE} -DNPM=${HILS_NPM}
           -P ${CMAKE_SOURCE_DIR}/cmake/npm_ci.cmake
   COMMAND ${CMAKE_COMMAND} -E touch ${VITE_STAMP}
   DEPENDS ${WEB_SOURCES} ${WEB_SRC}/index.html ${WEB_SRC}/vite.config.js

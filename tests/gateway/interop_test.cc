@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/gateway/gateway_test_util.h"
+#include "tests/missing_dependency.h"
 
 namespace hils::gateway::testing {
 namespace {
@@ -73,7 +74,11 @@ TEST(InteropTest, PymodbusReadsEveryEntryWritesRoundTripAndGetsEachException) {
   const Output out = RunCommand(
       "/usr/bin/python3 " + SourcePath("scripts/gateway_pymodbus_check.py") + " --port " +
       std::to_string(g.port()) + " --map " + SourcePath("config/register_map.yaml"));
-  if (out.status == 2) GTEST_SKIP() << "pymodbus not importable: " << out.text;
+  if (out.status == 2) {
+    HILS_MISSING_DEPENDENCY("pymodbus or yaml under /usr/bin/python3 (python3-pymodbus, "
+                            "python3-yaml): "
+                            << out.text);
+  }
   ASSERT_EQ(out.status, 0) << out.text;
 
   std::map<std::string, double> values, exceptions;
@@ -132,7 +137,7 @@ std::optional<double> MbpollValue(const std::string& text, int address) {
 }
 
 TEST(InteropTest, MbpollReadsEveryEntryAndWritesRoundTrip) {
-  if (RunCommand("mbpoll -V").status != 0) GTEST_SKIP() << "mbpoll not installed";
+  if (RunCommand("mbpoll -V").status != 0) HILS_MISSING_DEPENDENCY("mbpoll (apt-get install mbpoll)");
   GatewayOptions o = TestOptions(ClockMode::kLockstep);
   const config::RegisterMap map = o.map;
   RunningGateway g(std::move(o));
@@ -178,7 +183,9 @@ TEST(InteropTest, MbpollReadsEveryEntryAndWritesRoundTrip) {
 
 TEST(InteropTest, LibmodbusRandomTestClientPassesOnTheConformanceMap) {
 #ifndef HILS_RANDOM_TEST_CLIENT
-  GTEST_SKIP() << "libmodbus examples not found at build time";
+  HILS_MISSING_DEPENDENCY(
+      "libmodbus's random-test-client: /usr/share/doc/libmodbus-dev/examples not found at build "
+      "time");
 #else
   GatewayOptions o = TestOptions(ClockMode::kRealtime, "config/maps/conformance.yaml");
   o.heartbeat_timeout_s = 0;

@@ -1,4 +1,4 @@
-// Shared helpers of the browser tests: environment, skip (exit 77), Chromium launch, free ports,
+// Shared helpers of the browser tests: environment, skip (exit 77; 1 in CI), Chromium launch, free ports,
 // child processes, and pixel statistics of a PNG computed in the browser (independent of the
 // page under test).
 import { spawn } from 'node:child_process';
@@ -21,8 +21,14 @@ export function log(...a) {
   console.log(`[${new Date().toISOString().slice(11, 23)}]`, ...a);
 }
 
+/// A missing tool: a skip (77) on a developer's machine, a failure in CI (CI=true), where
+/// scripts/setup.sh must have installed it.
 export function skip(why) {
-  console.log(`SKIP: ${why}`);
+  console.log(`SKIP: missing dependency: ${why}`);
+  if (process.env.CI === 'true') {
+    console.error('FAIL: CI=true, and in CI a missing tool fails (scripts/setup.sh installs it)');
+    process.exit(1);
+  }
   process.exit(SKIP);
 }
 

@@ -18,8 +18,8 @@ import os from 'node:os';
 import path from 'node:path';
 
 import {
-  artifactDir, env, fail, freePort, launch, log, pixelChange, pngStats, requireTools, run, sleep,
-  start, until,
+  artifactDir, env, fail, freePort, launch, log, pixelChange, pngStats, requireTools, run, skip,
+  sleep, start, until,
 } from './lib.mjs';
 
 const SCENARIO = 'config/scenarios/case_1-3.yaml';
@@ -39,8 +39,7 @@ async function probe(port, args = []) {
   }
 }
 function skipPymodbus(e) {
-  console.log(`SKIP: pymodbus/yaml missing under ${env.python}: ${e.message}`);
-  process.exit(77);
+  skip(`pymodbus/yaml under ${env.python} (python3-pymodbus, python3-yaml): ${e.message}`);
 }
 
 async function startGateway(clock, extra = [], scenario = SCENARIO) {
