@@ -76,9 +76,10 @@ void BM_CraneLoadSystemStep(benchmark::State& state) {
   const Rig rig(state.range(0) * 1e-3);
   crane::CraneLoadState s = crane::InitialCraneLoadState(rig.params, 197.1);
   for (auto _ : state) {
+    const double t = crane::Time(rig.params, s);
     const crane::Vector6d f =
-        crane::NeedsBargeForce(s) ? rig.hydro(s.xi, s.xi_dot, s.t_s) : crane::Vector6d::Zero();
-    crane::StepInPlace(rig.params, &s, {0.05 * std::sin(0.6 * s.t_s), false}, f);
+        crane::NeedsBargeForce(s) ? rig.hydro(s.xi1, s.xi_dot1, t) : crane::Vector6d::Zero();
+    crane::StepInPlace(rig.params, &s, {0.05 * std::sin(0.6 * t), false}, f);
     benchmark::DoNotOptimize(s.p_WT.data());
   }
   state.counters["real_time_factor"] =

@@ -20,86 +20,62 @@ namespace hils::sim {
 using Eigen::Vector3d;
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
-struct Plant::Impl {
-  Scenario sc;
-  // Immutable models.
-  std::shared_ptr<const hydro::HydroDatabase> db;
-  waves::Sea sea;
-  hydro::VesselHydroParams hydro;
-  crane::CraneModel crane;
-  double static_tension_N = 0.0;
-  int crane_ratio = 1;  // plant steps per DEL step (multi-rate)
-  double crane_dt_s = 0.0;
-  Vector3d tip_rest_W = Vector3d::Zero();
-  // State.
-  hydro::VesselHydroState hydro_state;
-  crane::CraneState crane_state;  // at the start of the current DEL interval
-  crane::CraneState crane_next;   // at its end
-  Vector3d tip0 = Vector3d::Zero(), tip1 = Vector3d::Zero();
-  Vector6d xi0 = Vector6d::Zero(), xi1 = Vector6d::Zero(),
-           xi_dot1 = Vector6d::Zero();  // xi at the interval's ends
-  Vector3d f_tip_sum = Vector3d::Zero(), f_tip_avg = Vector3d::Zero();
-  double wave0 = 0.0, wave1 = 0.0;
-  int sub = 0;  // plant steps done in the current DEL interval
-  manifold::ManifoldState load;
-  winch::WinchState winch;
-  rope::RopeOutput rope_out;
-  SensorState sensor_state;
-  long step_count = 0;
-  double ref_depth_m = 0.0;
-  double last_target_m = 0.0;
-  PlantCommand last_cmd;
-  long warnings = 0;
-  double max_residual = 0.0;
-  bool numeric_fault = false;
-  SignalFrame truth{}, measured{};
-  SceneInfo scene;
+namespace {
 
-  explicit Impl(const Scenario& s);
-  void StartInterval();
-  void Substep(const PlantCommand& cmd);
-  void UpdateSignals();
-};
+// Signals of the state: the mechanics at t, the operator's last command, the plant's status.
+void UpdateSignals(const PlantModel& m, PlantState* s) {
+  const crane::CraneLoadState& mech = s->mech;
+  const double alpha = crane::MacroFraction(m.mech, mech);
+  SignalFrame& f = s->truth;
+  At(f, Signal::kSimTime) = s->step * m.dt_s;
+  At(f, Signal::kManifoldDepth) = -mech.manifold.p_WM.z();
+  At(f, Signal::kManifoldVelocity) = -mech.manifold.v_WM.z();
+  At(f, Signal::kTargetDepth) = s->last_cmd.target_depth_m;
+  At(f, Signal::kLoweringSpeed) = s->last_cmd.lowering_speed_mps;
+  At(f, Signal::kValveCmd) =
+      s->last_cmd.safe_state ? 0.0 : std::clamp(s->last_cmd.valve_cmd, -1.0, 1.0);
+  At(f, Signal::kVesselHeave) = mech.xi(2);
+  At(f, Signal::kVesselRoll) = mech.xi(3);
+  At(f, Signal::kVesselPitch) = mech.xi(4);
+  At(f, Signal::kTipHeave) = mech.p_WT.z() - m.tip_rest_W.z();
+  At(f, Signal::kTipHeaveVelocity) = mech.v_WT.z();
+  At(f, Signal::kRopePayout) = mech.winch.payout_m;
+  At(f, Signal::kRopeTension) = mech.rope.tension_N;
+  At(f, Signal::kWinchSpeed) = winch::RopeSpeed(m.mech.winch, mech.winch);
+  uint32_t status = 0;
+  if (mech.rope.slack) status |= kStatusRopeSlack;
+  if (mech.winch.at_limit) status |= kStatusWinchAtLimit;
+  if (s->last_cmd.safe_state) status |= kStatusSafeState;
+  if (mech.numeric_fault) status |= kStatusNumericFault;
+  At(f, Signal::kPlantStatus) = status;
+  At(f, Signal::kSampleId) = static_cast<double>(s->step);
+  At(f, Signal::kWaveElevation) = s->wave0_m + alpha * (s->wave1_m - s->wave0_m);
+  At(f, Signal::kLoadPressure) = mech.winch.pressure_Pa;
+  At(f, Signal::kReferenceDepth) = s->ref_depth_m;
+  s->measured = SampleSensors(m.sensors, s->sensors, s->truth);
+}
 
-Plant::Impl::Impl(const Scenario& s) : sc(s) {
-  const double dt = sc.step_s;
-  crane_ratio = std::max(1, static_cast<int>(std::lround(sc.crane.del_step_s / dt)));
-  crane_dt_s = crane_ratio * dt;
+}  // namespace
+
+PlantModel BuildPlantModel(const Scenario& sc) {
+  PlantModel m;
+  m.dt_s = sc.step_s;
+  const int ratio = std::max(1, static_cast<int>(std::lround(sc.crane.del_step_s / sc.step_s)));
   crane::CraneParams cp = sc.crane;
-  cp.del_step_s = crane_dt_s;
-
-  sea = waves::MakeSea(sc.sea, sc.seed);
-
+  cp.del_step_s = ratio * sc.step_s;  // the DEL step is a whole number of plant steps
+  m.sea = waves::MakeSea(sc.sea, sc.seed);
   const VesselModel vm = BuildVesselModel(sc);
-  db = vm.db;
-  static_tension_N = vm.static_tension_N;
-  crane = crane::BuildCrane(cp, vm.barge);
-  const hydro::FrequencyDomainMassModel& fd = vm.mass;
-  hydro = hydro::MakeVesselHydroParams(db, fd, sea, crane_dt_s, sc.vessel);
-  hydro_state = hydro::InitialVesselHydroState(hydro);
-  crane_state = crane::InitialCraneState(crane);
-  crane_next = crane_state;
+  m.db = vm.db;
+  m.static_tension_N = vm.static_tension_N;
+  const crane::CraneModel crane = crane::BuildCrane(cp, vm.barge);
+  m.mech = crane::MakeCraneLoadParams(crane, sc.rope, sc.manifold, sc.winch, sc.step_s);
+  m.hydro = hydro::MakeVesselHydroParams(m.db, vm.mass, m.sea, m.mech.del_step_s(), sc.vessel);
+  m.tip_rest_W = crane::TipPosition(crane, crane::InitialCraneState(crane));
+  m.sensors = sc.sensors;
+  m.initial_target_depth_m = sc.operation.target_depth_m;
+  m.initial_lowering_speed_mps = sc.operation.lowering_speed_mps;
 
-  // Manifold directly below the tip at the target depth, in static equilibrium.
-  tip_rest_W = crane::TipPosition(crane, crane_state);
-  tip0 = tip1 = tip_rest_W;
-  xi0 = xi1 = crane::Xi(crane, crane_state);
-  xi_dot1 = crane::XiDot(crane, crane_state);
-  wave0 = wave1 = hydro::WaveElevationAtOrigin(hydro, hydro_state);
-  load.p_WM = Vector3d(tip_rest_W.x(), tip_rest_W.y(), -sc.operation.target_depth_m);
-  load.v_WM.setZero();
-  const double d = tip_rest_W.z() - load.p_WM.z();
-  const double length = rope::UnstretchedLengthFor(sc.rope, d, static_tension_N);
-  winch = winch::HoldingState(sc.winch, static_tension_N, length);
-  rope_out.tension_N = static_tension_N;
-  rope_out.f_tip_W = Vector3d(0, 0, -static_tension_N);
-  f_tip_avg = rope_out.f_tip_W;
-
-  ref_depth_m = last_target_m = sc.operation.target_depth_m;
-  last_cmd.target_depth_m = sc.operation.target_depth_m;
-  sensor_state = InitSensors(sc.sensors, dt);
-  UpdateSignals();
-
+  SceneInfo& scene = m.scene;
   scene.hull_length_m = sc.vessel.osv.length_m;
   scene.hull_beam_m = sc.vessel.osv.beam_m;
   scene.hull_depth_m = sc.vessel.osv.depth_m;
@@ -111,117 +87,55 @@ Plant::Impl::Impl(const Scenario& s) : sc(s) {
   scene.manifold_length_m = sc.manifold.length_m;
   scene.manifold_width_m = sc.manifold.width_m;
   scene.manifold_height_m = sc.manifold.height_m;
-  scene.sea = sea;
+  scene.sea = m.sea;
+  return m;
 }
 
-void Plant::Impl::StartInterval() {
-  // The new interval starts where the last one ended: its pose, xi and tip are already known.
-  crane_state = crane_next;
-  const Vector6d xi = xi1;
-  const Vector6d xi_dot = xi_dot1;
-  crane::CraneInputs in;
-  in.f_hydro = hydro::HydroForce(hydro, hydro_state, xi, xi_dot);
-  in.f_tip_W = f_tip_avg;  // rope force of the last interval (5 ms lag on a 6,000 t hull)
-  wave0 = wave1;
-  crane_next = crane::Step(crane, crane_state, in);
-  hydro::StepInPlace(hydro, &hydro_state, xi_dot, crane_dt_s);
-  wave1 = hydro::WaveElevationAtOrigin(hydro, hydro_state);
-  if (!crane_next.mb.converged || !crane_next.mb.q.allFinite()) {
-    ++warnings;
-    numeric_fault = true;
-    if (!crane_next.mb.q.allFinite()) crane_next = crane_state;  // hold the last good pose
-  }
-  max_residual = std::max(max_residual, crane_next.mb.residual);
-  tip0 = tip1;
-  tip1 = crane::TipPosition(crane, crane_next);
-  xi0 = xi;
-  xi1 = crane::Xi(crane, crane_next);
-  xi_dot1 = crane::XiDot(crane, crane_next);
-  f_tip_sum.setZero();
+PlantState InitialPlantState(const PlantModel& m) {
+  PlantState s;
+  s.hydro = hydro::InitialVesselHydroState(m.hydro);
+  s.mech = crane::InitialCraneLoadState(m.mech, m.initial_target_depth_m);
+  s.wave0_m = s.wave1_m = hydro::WaveElevationAtOrigin(m.hydro, s.hydro);
+  s.ref_depth_m = s.last_target_m = m.initial_target_depth_m;
+  s.last_cmd.target_depth_m = m.initial_target_depth_m;
+  s.sensors = InitSensors(m.sensors, m.dt_s);
+  UpdateSignals(m, &s);
+  return s;
 }
 
-void Plant::Impl::Substep(const PlantCommand& cmd) {
-  const double dt = sc.step_s;
-  if (sub == 0) StartInterval();
-  ++sub;
-  const double alpha = static_cast<double>(sub) / crane_ratio;
-  const Vector3d tip = tip0 + alpha * (tip1 - tip0);
-  const Vector3d v_tip = (tip1 - tip0) / crane_dt_s;
-
-  winch::WinchInputs wi;
-  const bool safe = cmd.safe_state;
-  wi.valve_cmd = safe ? 0.0 : std::clamp(cmd.valve_cmd, -1.0, 1.0);
-  wi.brake = safe || cmd.brake;
-  wi.rope_tension_N = rope_out.tension_N;
-  const double payout_before = winch.payout_m;
-  winch = winch::Step(sc.winch, winch, wi, dt);
-  const double payout_rate = (winch.payout_m - payout_before) / dt;
-
-  rope::RopeInputs ri;
-  ri.p_WT = tip;
-  ri.v_WT = v_tip;
-  ri.p_WM = load.p_WM;
-  ri.v_WM = load.v_WM;
-  ri.length_m = winch.payout_m;
-  ri.length_rate_mps = payout_rate;
-  rope_out = rope::Evaluate(sc.rope, ri);
-  manifold::ManifoldInputs mi;
-  mi.f_rope_W = rope_out.f_load_W;
-  load = manifold::Step(sc.manifold, load, mi, dt);
-  if (!load.p_WM.allFinite()) {
-    ++warnings;
-    numeric_fault = true;
+void StepInPlace(const PlantModel& m, PlantState* s, const PlantCommand& cmd) {
+  const bool macro_step = crane::NeedsBargeForce(s->mech);
+  Vector6d f_hydro = Vector6d::Zero();
+  Vector6d xi_dot = Vector6d::Zero();
+  if (macro_step) {
+    // Sea and hull at t_k, from the vessel's state at the end of the last macro step.
+    xi_dot = s->mech.xi_dot1;
+    f_hydro = hydro::HydroForce(m.hydro, s->hydro, s->mech.xi1, xi_dot);
   }
-  f_tip_sum += rope_out.f_tip_W;
-  if (sub == crane_ratio) {
-    f_tip_avg = f_tip_sum / crane_ratio;
-    sub = 0;
+  crane::CraneLoadInputs in;
+  in.valve_cmd = cmd.safe_state ? 0.0 : cmd.valve_cmd;
+  in.brake = cmd.safe_state || cmd.brake;
+  crane::StepInPlace(m.mech, &s->mech, in, f_hydro);
+  if (macro_step) {
+    s->wave0_m = s->wave1_m;
+    hydro::StepInPlace(m.hydro, &s->hydro, xi_dot, m.mech.del_step_s());
+    s->wave1_m = hydro::WaveElevationAtOrigin(m.hydro, s->hydro);
   }
-
   // Reference depth: target plus the integrated lowering speed; restarts on a new target.
-  if (cmd.target_depth_m != last_target_m) {
-    last_target_m = cmd.target_depth_m;
-    ref_depth_m = cmd.target_depth_m;
+  if (cmd.target_depth_m != s->last_target_m) {
+    s->last_target_m = cmd.target_depth_m;
+    s->ref_depth_m = cmd.target_depth_m;
   }
-  ref_depth_m += cmd.lowering_speed_mps * dt;
-  last_cmd = cmd;
-  ++step_count;
-  UpdateSignals();
+  s->ref_depth_m += cmd.lowering_speed_mps * m.dt_s;
+  s->last_cmd = cmd;
+  ++s->step;
+  UpdateSignals(m, s);
 }
 
-void Plant::Impl::UpdateSignals() {
-  // At the end of a DEL interval (sub wrapped to 0) the state is at tip1/xi1.
-  const double alpha = (sub == 0 && step_count > 0) ? 1.0 : static_cast<double>(sub) / crane_ratio;
-  const Vector6d xi = xi0 + alpha * (xi1 - xi0);
-  const Vector3d tip = tip0 + alpha * (tip1 - tip0);
-  const Vector3d v_tip =
-      sub == 0 && step_count == 0 ? Vector3d::Zero().eval() : ((tip1 - tip0) / crane_dt_s).eval();
-  SignalFrame& f = truth;
-  At(f, Signal::kSimTime) = step_count * sc.step_s;
-  At(f, Signal::kManifoldDepth) = -load.p_WM.z();
-  At(f, Signal::kManifoldVelocity) = -load.v_WM.z();
-  At(f, Signal::kTargetDepth) = last_cmd.target_depth_m;
-  At(f, Signal::kLoweringSpeed) = last_cmd.lowering_speed_mps;
-  At(f, Signal::kValveCmd) = last_cmd.safe_state ? 0.0 : std::clamp(last_cmd.valve_cmd, -1.0, 1.0);
-  At(f, Signal::kVesselHeave) = xi(2);
-  At(f, Signal::kVesselRoll) = xi(3);
-  At(f, Signal::kVesselPitch) = xi(4);
-  At(f, Signal::kTipHeave) = tip.z() - tip_rest_W.z();
-  At(f, Signal::kTipHeaveVelocity) = v_tip.z();
-  At(f, Signal::kRopePayout) = winch.payout_m;
-  At(f, Signal::kRopeTension) = rope_out.tension_N;
-  At(f, Signal::kWinchSpeed) = winch::RopeSpeed(sc.winch, winch);
-  uint32_t status = 0;
-  if (rope_out.slack) status |= kStatusRopeSlack;
-  if (winch.at_limit) status |= kStatusWinchAtLimit;
-  if (last_cmd.safe_state) status |= kStatusSafeState;
-  if (numeric_fault) status |= kStatusNumericFault;
-  At(f, Signal::kPlantStatus) = status;
-  At(f, Signal::kSampleId) = static_cast<double>(step_count);
-  At(f, Signal::kWaveElevation) = wave0 + alpha * (wave1 - wave0);
-  At(f, Signal::kLoadPressure) = winch.pressure_Pa;
-  At(f, Signal::kReferenceDepth) = ref_depth_m;
-  measured = SampleSensors(sc.sensors, sensor_state, truth);
+PlantState Step(const PlantModel& m, const PlantState& s, const PlantCommand& cmd) {
+  PlantState out = s;
+  StepInPlace(m, &out, cmd);
+  return out;
 }
 
 VesselModel BuildVesselModel(const Scenario& sc) {
@@ -315,26 +229,39 @@ CoupledRao SolveCoupledRao(const Scenario& sc, const VesselModel& vm, double w, 
   return out;
 }
 
-Plant::Plant(const Scenario& scenario) : impl_(std::make_unique<Impl>(scenario)) {}
+struct Plant::Impl {
+  std::shared_ptr<const PlantModel> model;
+  PlantState state;
+};
+
+Plant::Plant(const Scenario& scenario) : impl_(std::make_unique<Impl>()) {
+  impl_->model = std::make_shared<const PlantModel>(BuildPlantModel(scenario));
+  impl_->state = InitialPlantState(*impl_->model);
+}
 Plant::~Plant() = default;
-double Plant::dt_s() const { return impl_->sc.step_s; }
-void Plant::Step(const PlantCommand& cmd) { impl_->Substep(cmd); }
-SignalFrame Plant::Sample() const { return impl_->measured; }
-double Plant::initial_target_depth_m() const { return impl_->sc.operation.target_depth_m; }
-double Plant::initial_lowering_speed_mps() const { return impl_->sc.operation.lowering_speed_mps; }
-long Plant::warnings() const { return impl_->warnings; }
-const SceneInfo* Plant::scene_info() const { return &impl_->scene; }
+double Plant::dt_s() const { return impl_->model->dt_s; }
+void Plant::Step(const PlantCommand& cmd) { StepInPlace(*impl_->model, &impl_->state, cmd); }
+SignalFrame Plant::Sample() const { return impl_->state.measured; }
+SignalFrame Plant::Truth() const { return impl_->state.truth; }
+double Plant::initial_target_depth_m() const { return impl_->model->initial_target_depth_m; }
+double Plant::initial_lowering_speed_mps() const {
+  return impl_->model->initial_lowering_speed_mps;
+}
+long Plant::warnings() const { return impl_->state.mech.warnings; }
+const SceneInfo* Plant::scene_info() const { return &impl_->model->scene; }
+const PlantModel& Plant::model() const { return *impl_->model; }
+const PlantState& Plant::state() const { return impl_->state; }
 
 bool Plant::SampleScene(SceneFrame* out) const {
-  const Impl& m = *impl_;
+  const PlantModel& m = *impl_->model;
+  const crane::CraneLoadState& mech = impl_->state.mech;
   // The multibody pose inside the current DEL interval, interpolated like the tip the rope sees.
-  const double alpha =
-      (m.sub == 0 && m.step_count > 0) ? 1.0 : static_cast<double>(m.sub) / m.crane_ratio;
-  const Eigen::VectorXd q = m.crane_state.mb.q + alpha * (m.crane_next.mb.q - m.crane_state.mb.q);
-  const crane::CraneModel& c = m.crane;
+  const double alpha = crane::MacroFraction(m.mech, mech);
+  const Eigen::VectorXd q = mech.crane0.mb.q + alpha * (mech.crane1.mb.q - mech.crane0.mb.q);
+  const crane::CraneModel& c = m.mech.crane;
   const Eigen::Matrix3d R = multibody::BodyRotation(q, c.barge_body);
   const Vector3d o = multibody::PointPosition(q, c.barge_body, Vector3d::Zero());
-  out->t_s = At(m.truth, Signal::kSimTime);
+  out->t_s = At(impl_->state.truth, Signal::kSimTime);
   // Z-Y-X (yaw, pitch, roll) angles of the hull's rotation matrix.
   out->vessel_pose = {o.x(),
                       o.y(),
@@ -349,22 +276,22 @@ bool Plant::SampleScene(SceneFrame* out) const {
       multibody::PointPosition(q, c.upper_body, Vector3d::Zero()),
       multibody::PointPosition(q, c.upper_body, c.p_tip_upper)};
   for (int i = 0; i < 5; ++i) out->crane_points[i] = {points[i].x(), points[i].y(), points[i].z()};
-  out->manifold = {m.load.p_WM.x(), m.load.p_WM.y(), m.load.p_WM.z()};
+  out->manifold = {mech.manifold.p_WM.x(), mech.manifold.p_WM.y(), mech.manifold.p_WM.z()};
   return true;
 }
-const SignalFrame& Plant::truth() const { return impl_->truth; }
-double Plant::max_constraint_residual() const { return impl_->max_residual; }
+const SignalFrame& Plant::truth() const { return impl_->state.truth; }
+double Plant::max_constraint_residual() const { return impl_->state.mech.max_residual; }
 
 LogRow Plant::Log() const {
   LogRow row;
-  row.signals = impl_->truth;
-  row.wave_elevation_m = At(impl_->truth, Signal::kWaveElevation);
-  row.target_depth_m = At(impl_->truth, Signal::kReferenceDepth);
+  row.signals = impl_->state.truth;
+  row.wave_elevation_m = At(row.signals, Signal::kWaveElevation);
+  row.target_depth_m = At(row.signals, Signal::kReferenceDepth);
   return row;
 }
 
 double Plant::nominal_winch_speed_gain_mps() const {
-  return winch::NominalSpeedGainMps(impl_->sc.winch, impl_->static_tension_N);
+  return winch::NominalSpeedGainMps(impl_->model->mech.winch, impl_->model->static_tension_N);
 }
 
 std::unique_ptr<PlantInterface> MakePlant(const Scenario& scenario) {

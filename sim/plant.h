@@ -1,12 +1,13 @@
 // The plant: sea -> vessel (6-DOF Cummins, hydro forces on the barge) -> crane multibody (DEL) ->
 // crane tip -> wire rope -> manifold in water; the hydraulic winch pays the rope in and out.
 //
-// One Step(dt) with the controller's valve command held over it:
+// One step (StepInPlace below, the only one: hils sim, gateway and run all use it) with the
+// controller's valve command held over it:
 //   1. sea and hull hydrodynamics give the barge's generalised force F(xi, xi_dot, t);
 //   2. the crane multibody (barge, pedestal, lower and upper arm) advances with F, gravity,
-//      static buoyancy and the rope force at the tip;
-//   3. the rope (tension-only, k = EA/L) connects tip and manifold; the manifold (buoyancy,
-//      added mass, drag) and the winch (servo valve, motor, drum) advance;
+//      static buoyancy and the rope force at the tip (sim/crane/crane_load_system.h, multi-rate);
+//   3. the rope (tension-only, k = EA/L) connects tip and manifold; the winch (servo valve,
+//      motor, drum) and the manifold (buoyancy, added mass, drag) advance;
 //   4. virtual sensors sample the new state (noise/quantisation/latency, off by default).
 // Signals are SI (sim/signals.h). Degrees and kN appear only in the CSV and the registers.
 //
@@ -17,13 +18,58 @@
 #include <complex>
 #include <memory>
 
+#include "sim/crane/crane_load_system.h"
+#include "sim/hydro/vessel_hydro.h"
 #include "sim/plant_interface.h"
 #include "sim/results/recorder.h"
 #include "sim/scenario.h"
+#include "sim/sensors/sensors.h"
+#include "sim/waves/sea.h"
 
 namespace hils::sim {
 
-/// The virtual plant of one scenario.
+/// The immutable plant model of one scenario: every model built once, with the constants the
+/// step needs. Shared by copies of a plant state; never written after BuildPlantModel.
+struct PlantModel {
+  double dt_s = 0.001;
+  waves::Sea sea;
+  std::shared_ptr<const hydro::HydroDatabase> db;
+  hydro::VesselHydroParams hydro;  // barge hydro forces, stepped at the DEL step
+  crane::CraneLoadParams mech;     // crane multibody + rope + manifold + winch
+  SensorParams sensors;
+  double static_tension_N = 0.0;  // rope tension at rest (the load's submerged weight)
+  Eigen::Vector3d tip_rest_W = Eigen::Vector3d::Zero();  // crane tip at rest, world, m
+  double initial_target_depth_m = 0.0;
+  double initial_lowering_speed_mps = 0.0;
+  SceneInfo scene;
+};
+
+/// The plant's state: everything that changes, and nothing else.
+struct PlantState {
+  hydro::VesselHydroState hydro;
+  crane::CraneLoadState mech;
+  double wave0_m = 0.0, wave1_m = 0.0;  // wave elevation at O at the macro step's ends
+  SensorState sensors;
+  long step = 0;
+  double ref_depth_m = 0.0;    // reference depth r(t) (see above)
+  double last_target_m = 0.0;  // target depth r restarts from when it changes
+  PlantCommand last_cmd;       // the command held over the last step
+  SignalFrame truth{};         // true signals of this state
+  SignalFrame measured{};      // after the virtual sensors
+};
+
+/// Builds every model from the scenario; throws std::runtime_error (or std::invalid_argument)
+/// if it cannot be assembled.
+PlantModel BuildPlantModel(const Scenario& scenario);
+/// At rest, in static equilibrium, with the manifold at the target depth.
+PlantState InitialPlantState(const PlantModel& model);
+/// One plant step of model.dt_s with `cmd` held over it: sea and hull hydrodynamics at the DEL
+/// step, the mechanics (crane::StepInPlace), the reference depth, then the signals and sensors.
+void StepInPlace(const PlantModel& model, PlantState* state, const PlantCommand& cmd);
+PlantState Step(const PlantModel& model, const PlantState& state, const PlantCommand& cmd);
+
+/// The virtual plant of one scenario: a PlantModel, a PlantState and StepInPlace behind the
+/// gateway's interface.
 class Plant final : public PlantInterface {
  public:
   /// Builds every model from the scenario and starts in static equilibrium with the manifold at
@@ -37,6 +83,8 @@ class Plant final : public PlantInterface {
   void Step(const PlantCommand& cmd) override;
   /// Measured signals (after the virtual sensors).
   SignalFrame Sample() const override;
+  /// True (noise-free) signals.
+  SignalFrame Truth() const override;
   double initial_target_depth_m() const override;
   double initial_lowering_speed_mps() const override;
   long warnings() const override;
@@ -51,6 +99,8 @@ class Plant final : public PlantInterface {
   double nominal_winch_speed_gain_mps() const;
   /// Largest multibody constraint residual seen so far (m or 1).
   double max_constraint_residual() const;
+  const PlantModel& model() const;
+  const PlantState& state() const;
 
  private:
   struct Impl;

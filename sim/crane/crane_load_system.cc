@@ -1,32 +1,12 @@
 #include "sim/crane/crane_load_system.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 namespace hils::sim::crane {
-
-namespace {
-
-rope::RopeOutput RopeAt(const CraneLoadParams& p, const CraneLoadState& s) {
-  rope::RopeInputs ri;
-  ri.p_WT = s.p_WT;
-  ri.v_WT = s.v_WT;
-  ri.p_WM = s.manifold.p_WM;
-  ri.v_WM = s.manifold.v_WM;
-  ri.length_m = s.winch.payout_m;
-  ri.length_rate_mps = winch::RopeSpeed(p.winch, s.winch);
-  return rope::Evaluate(p.rope, ri);
-}
-
-bool Finite(const CraneLoadState& s) {
-  return s.p_WT.allFinite() && s.xi.allFinite() && s.manifold.p_WM.allFinite() &&
-         s.manifold.v_WM.allFinite() && std::isfinite(s.winch.omega_rad_s) &&
-         std::isfinite(s.winch.pressure_Pa) && std::isfinite(s.rope.tension_N);
-}
-
-}  // namespace
 
 CraneLoadParams MakeCraneLoadParams(const CraneModel& crane, const rope::RopeParams& rope,
                                     const manifold::ManifoldParams& manifold,
@@ -48,52 +28,90 @@ CraneLoadParams MakeCraneLoadParams(const CraneModel& crane, const rope::RopePar
 
 CraneLoadState InitialCraneLoadState(const CraneLoadParams& p, double depth_m) {
   CraneLoadState s;
-  s.crane = InitialCraneState(p.crane);
-  s.p_WT = s.tip_p0 = s.tip_p1 = TipPosition(p.crane, s.crane);
+  s.crane0 = s.crane1 = InitialCraneState(p.crane);
+  s.p_WT = s.tip_p0 = s.tip_p1 = TipPosition(p.crane, s.crane1);
+  s.xi = s.xi0 = s.xi1 = Xi(p.crane, s.crane1);
+  s.xi_dot1 = XiDot(p.crane, s.crane1);
   s.manifold.p_WM = Vector3d(s.p_WT.x(), s.p_WT.y(), -depth_m);
+  s.manifold.v_WM.setZero();
+  // Static load: the rope carries the submerged weight, exactly.
   const double w = manifold::SubmergedWeight(p.manifold);
-  const double L = rope::UnstretchedLengthFor(p.rope, s.p_WT.z() + depth_m, w);
-  s.winch = winch::HoldingState(p.winch, w, L);
-  s.rope = RopeAt(p, s);
+  const double length = rope::UnstretchedLengthFor(p.rope, s.p_WT.z() - s.manifold.p_WM.z(), w);
+  s.winch = winch::HoldingState(p.winch, w, length);
+  s.rope.tension_N = w;
+  s.rope.f_tip_W = Vector3d(0, 0, -w);
+  s.rope.f_load_W = Vector3d(0, 0, w);
+  s.f_tip_avg = s.rope.f_tip_W;
   return s;
 }
 
+double MacroFraction(const CraneLoadParams& p, const CraneLoadState& s) {
+  return (s.substep == 0 && s.step > 0) ? 1.0 : static_cast<double>(s.substep) / p.del_substeps;
+}
+
+namespace {
+
+// The DEL step that opens a macro step: forces at t_k, the rope's averaged over the last one.
+void StartMacroStep(const CraneLoadParams& p, CraneLoadState* s, const Vector6d& f_hydro) {
+  s->crane0 = s->crane1;
+  CraneInputs in;
+  in.f_hydro = f_hydro;
+  in.f_tip_W = s->f_tip_avg;
+  s->crane1 = Step(p.crane, s->crane0, in);
+  if (!s->crane1.mb.converged || !s->crane1.mb.q.allFinite()) {
+    ++s->warnings;
+    s->numeric_fault = true;
+    if (!s->crane1.mb.q.allFinite()) s->crane1 = s->crane0;  // hold the last good pose
+  }
+  s->max_residual = std::max(s->max_residual, s->crane1.mb.residual);
+  s->tip_p0 = s->tip_p1;
+  s->tip_p1 = TipPosition(p.crane, s->crane1);
+  s->xi0 = s->xi1;
+  s->xi1 = Xi(p.crane, s->crane1);
+  s->xi_dot1 = XiDot(p.crane, s->crane1);
+  s->f_tip_sum.setZero();
+}
+
+}  // namespace
+
 void StepInPlace(const CraneLoadParams& p, CraneLoadState* s, const CraneLoadInputs& in,
                  const Vector6d& f_hydro) {
-  s->numeric_fault = false;
-  if (s->substep == 0) {
-    // DEL macro step with forces at t_k.
-    s->tip_p0 = s->tip_p1;
-    s->tip_v0 = s->tip_v1;
-    s->xi0 = s->xi1;
-    s->xi_dot0 = s->xi_dot1;
-    CraneInputs ci;
-    ci.f_hydro = f_hydro;
-    ci.f_tip_W = s->rope.f_tip_W;
-    s->crane = Step(p.crane, s->crane, ci);
-    if (!s->crane.mb.converged) s->numeric_fault = true;
-    s->tip_p1 = TipPosition(p.crane, s->crane);
-    s->tip_v1 = TipVelocity(p.crane, s->crane);
-    s->xi1 = Xi(p.crane, s->crane);
-    s->xi_dot1 = XiDot(p.crane, s->crane);
+  const double dt = p.dt_s;
+  if (s->substep == 0) StartMacroStep(p, s, f_hydro);
+  ++s->substep;
+  const double alpha = static_cast<double>(s->substep) / p.del_substeps;
+  s->p_WT = s->tip_p0 + alpha * (s->tip_p1 - s->tip_p0);
+  s->v_WT = (s->tip_p1 - s->tip_p0) / p.del_step_s();
+  s->xi = s->xi0 + alpha * (s->xi1 - s->xi0);
+
+  winch::WinchInputs wi;
+  wi.valve_cmd = std::clamp(in.valve_cmd, -1.0, 1.0);
+  wi.brake = in.brake;
+  wi.rope_tension_N = s->rope.tension_N;
+  const double payout_before = s->winch.payout_m;
+  s->winch = winch::Step(p.winch, s->winch, wi, dt);
+
+  rope::RopeInputs ri;
+  ri.p_WT = s->p_WT;
+  ri.v_WT = s->v_WT;
+  ri.p_WM = s->manifold.p_WM;
+  ri.v_WM = s->manifold.v_WM;
+  ri.length_m = s->winch.payout_m;
+  ri.length_rate_mps = (s->winch.payout_m - payout_before) / dt;
+  s->rope = rope::Evaluate(p.rope, ri);
+  manifold::ManifoldInputs mi;
+  mi.f_rope_W = s->rope.f_load_W;
+  s->manifold = manifold::Step(p.manifold, s->manifold, mi, dt);
+  if (!s->manifold.p_WM.allFinite()) {
+    ++s->warnings;
+    s->numeric_fault = true;
   }
-  // Rope, manifold and winch over [t, t + dt], rope force held from t.
-  s->manifold =
-      manifold::Step(p.manifold, s->manifold, manifold::ManifoldInputs{s->rope.f_load_W}, p.dt_s);
-  s->winch = winch::Step(p.winch, s->winch,
-                         winch::WinchInputs{in.valve_cmd, s->rope.tension_N, in.brake}, p.dt_s);
-  const int k = s->substep + 1;
-  const double f = static_cast<double>(k) / p.del_substeps;
-  s->p_WT = (1.0 - f) * s->tip_p0 + f * s->tip_p1;
-  s->v_WT = (1.0 - f) * s->tip_v0 + f * s->tip_v1;
-  s->xi = (1.0 - f) * s->xi0 + f * s->xi1;
-  s->xi_dot = (1.0 - f) * s->xi_dot0 + f * s->xi_dot1;
-  s->substep = k == p.del_substeps ? 0 : k;
-  s->rope = RopeAt(p, *s);
-  s->t_s += p.dt_s;
+  s->f_tip_sum += s->rope.f_tip_W;
+  if (s->substep == p.del_substeps) {
+    s->f_tip_avg = s->f_tip_sum / p.del_substeps;
+    s->substep = 0;
+  }
   ++s->step;
-  if (!Finite(*s)) s->numeric_fault = true;
-  if (s->numeric_fault) ++s->warnings;
 }
 
 CraneLoadState Step(const CraneLoadParams& p, const CraneLoadState& s, const CraneLoadInputs& in,
@@ -105,7 +123,8 @@ CraneLoadState Step(const CraneLoadParams& p, const CraneLoadState& s, const Cra
 
 CraneLoadState Step(const CraneLoadParams& p, const CraneLoadState& s, const CraneLoadInputs& in,
                     const BargeForceFn& barge_force) {
-  const Vector6d f = NeedsBargeForce(s) ? barge_force(s.xi, s.xi_dot, s.t_s) : Vector6d::Zero();
+  const Vector6d f =
+      NeedsBargeForce(s) ? barge_force(s.xi1, s.xi_dot1, Time(p, s)) : Vector6d::Zero();
   return Step(p, s, in, f);
 }
 

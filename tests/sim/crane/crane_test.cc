@@ -91,7 +91,7 @@ TEST(CraneTest, StaticEquilibriumInCalmWater) {
     max_xi_rad = std::max(max_xi_rad, s.xi.tail<3>().cwiseAbs().maxCoeff());
     max_dz = std::max(max_dz, std::abs(ManifoldDepth(s) - 197.1));
     max_dT = std::max(max_dT, std::abs(s.rope.tension_N - kSubmergedWeightN));
-    max_res = std::max(max_res, s.crane.mb.residual);
+    max_res = std::max(max_res, s.crane1.mb.residual);
   }
   EXPECT_LT(max_xi_m, 1e-6);
   EXPECT_LT(max_xi_rad, 1e-8);
@@ -215,9 +215,9 @@ TEST(CraneTest, LockedCraneMovesRigidlyWithTheHull) {
   for (int k = 0; k < 30000; ++k) {
     s = Step(r.params, s, CraneLoadInputs{0.0, true}, hydro);
     if (s.substep != 0) continue;
-    const Eigen::VectorXd& q = s.crane.mb.q;
+    const Eigen::VectorXd& q = s.crane1.mb.q;
     const Vector3d rigid = q.segment<3>(0) + multibody::BodyRotation(q, 0) * r.model.p_OT;
-    worst = std::max(worst, (TipPosition(r.model, s.crane) - rigid).norm());
+    worst = std::max(worst, (TipPosition(r.model, s.crane1) - rigid).norm());
     max_roll = std::max(max_roll, std::abs(s.xi[3]));
   }
   EXPECT_GT(max_roll, 0.005);  // the excitation really rolls the vessel
@@ -247,8 +247,9 @@ TEST(CraneTest, RegularWaveResponseMatchesFrequencyDomainWithHangingLoad) {
   int n = 0;
   for (int k = 0; k < static_cast<int>(t_end / 1e-3); ++k) {
     s = Step(r.params, s, CraneLoadInputs{0.0, true}, hydro);
-    if (s.t_s <= t_end - window) continue;
-    const std::complex<double> e = std::exp(std::complex<double>(0.0, -w * s.t_s));
+    const double t = Time(r.params, s);
+    if (t <= t_end - window) continue;
+    const std::complex<double> e = std::exp(std::complex<double>(0.0, -w * t));
     f_heave += s.xi[2] * e;
     f_roll += s.xi[3] * e;
     f_tip += TipHeave(r.params, s) * e;

@@ -2,9 +2,12 @@
 // crane and hanging load (SolveCoupledRao), and closed-form static equilibrium.
 #include "sim/plant.h"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -266,6 +269,60 @@ TEST(PlantTest, LoadFollowsTipBelowRopeResonance) {
   const CoupledRao rao = SolveCoupledRao(sc, vm, 2 * M_PI / 10.0, sc.sea.heading_rad);
   EXPECT_NEAR(std::abs(rao.load_heave / rao.tip_heave), 1.0 / (1.0 - std::pow(t_n / 10.0, 2)),
               0.01);
+}
+
+// The multi-rate scheme of the plant step that hils sim, gateway and run all use
+// (sim::StepInPlace): the vessel hydrodynamics and the crane DEL at H = 1, 5 and 10 ms under
+// rope, manifold and winch at 1 ms, in case 1-3's beam seas on the brake. H = 1 ms is single
+// rate; 5 ms is the default. Bounds are on the peak difference over the whole run relative to
+// the response amplitude.
+TEST(PlantTest, MultiRateDelStepDoesNotChangeTheRealPlantStep) {
+  struct Series {
+    std::vector<double> depth, tip, roll;
+  };
+  const auto run = [](double del_step_s) {
+    Scenario sc = LoadScenario(ScenarioPath("case_1-3"));
+    sc.crane.del_step_s = del_step_s;
+    const PlantModel model = BuildPlantModel(sc);
+    EXPECT_EQ(model.mech.del_substeps, std::lround(del_step_s / sc.step_s));
+    PlantState s = InitialPlantState(model);
+    PlantCommand cmd;
+    cmd.brake = true;
+    cmd.target_depth_m = sc.operation.target_depth_m;
+    Series out;
+    for (int k = 0; k < 60000; ++k) {  // 60 s: the 20 s wave ramp and two periods after it
+      StepInPlace(model, &s, cmd);
+      out.depth.push_back(At(s.truth, Signal::kManifoldDepth));
+      out.tip.push_back(At(s.truth, Signal::kTipHeave));
+      out.roll.push_back(At(s.truth, Signal::kVesselRoll));
+    }
+    EXPECT_EQ(s.mech.warnings, 0);
+    return out;
+  };
+  const auto amplitude = [](const std::vector<double>& x) {
+    return 0.5 * (*std::max_element(x.begin(), x.end()) - *std::min_element(x.begin(), x.end()));
+  };
+  const Series ref = run(0.001);
+  const double a_depth = amplitude(ref.depth), a_tip = amplitude(ref.tip),
+               a_roll = amplitude(ref.roll);
+  ASSERT_GT(a_tip, 0.1);
+  for (double h : {0.005, 0.010}) {
+    const Series s = run(h);
+    double d_depth = 0, d_tip = 0, d_roll = 0;
+    for (size_t i = 0; i < ref.depth.size(); ++i) {
+      d_depth = std::max(d_depth, std::abs(s.depth[i] - ref.depth[i]));
+      d_tip = std::max(d_tip, std::abs(s.tip[i] - ref.tip[i]));
+      d_roll = std::max(d_roll, std::abs(s.roll[i] - ref.roll[i]));
+    }
+    const std::string ms = std::to_string(static_cast<int>(h * 1e3)) + "ms";
+    std::printf("del step %s: depth %.2e, tip %.2e, roll %.2e of their amplitudes\n", ms.c_str(),
+                d_depth / a_depth, d_tip / a_tip, d_roll / a_roll);
+    EXPECT_LT(d_depth, 0.01 * a_depth) << ms;
+    EXPECT_LT(d_tip, 0.01 * a_tip) << ms;
+    EXPECT_LT(d_roll, 0.01 * a_roll) << ms;
+    RecordProperty("depth_diff_rel_" + ms, d_depth / a_depth);
+    RecordProperty("tip_diff_rel_" + ms, d_tip / a_tip);
+  }
 }
 
 }  // namespace
