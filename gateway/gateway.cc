@@ -13,15 +13,18 @@
 #include <boost/asio.hpp>
 
 #include "config/loader/json.h"
+#include "config/loader/json_reader.h"
 #include "gateway/event_log.h"
 #include "gateway/modbus.h"
 #include "gateway/register_image.h"
-#include "gateway/web_json.h"
 #include "gateway/web_server.h"
 #include "gateway/web_state.h"
 #include "sim/results/recorder.h"
 
 namespace hils::gateway {
+
+using config::JsonValue;
+using config::ParseJson;
 
 namespace asio = boost::asio;
 using asio::ip::tcp;
@@ -68,6 +71,7 @@ class Gateway::Impl : public WriteListener, public WebBackend {
     asio::post(io_, [this] { Shutdown("stop requested"); });
   }
   GatewayStats Stats() const;
+  const sim::RunSummary& Summary() const { return summary_; }
   uint16_t port() const { return acceptor_.local_endpoint().port(); }
   uint16_t http_port() const { return web_ ? web_->port() : 0; }
 
@@ -577,14 +581,8 @@ void Gateway::Impl::StepOnce() {
   sim::At(frame_, Signal::kAhcMode) = EntrySi(mode_entry_);
   image_.Publish(frame_);
 
-  // KPIs and recording.
-  const double t = sim_time_s_;
-  if (t >= opt_.evaluation_start_s) {
-    summary_.depth_error_m.Add(sim::At(frame_, Signal::kManifoldDepth) -
-                               sim::At(frame_, Signal::kReferenceDepth));
-    summary_.velocity_error_mps.Add(sim::At(frame_, Signal::kManifoldVelocity) -
-                                    sim::At(frame_, Signal::kLoweringSpeed));
-  }
+  // KPIs (on the true signals, sim/results/kpi.h) and recording.
+  sim::AddKpiSample(&summary_, plant_->Truth());
   if (csv_ && n % record_every_steps_ == 0) {
     sim::LogRow row;
     row.signals = frame_;
@@ -801,7 +799,7 @@ void Gateway::Impl::Finish() {
   }
   Event("stop", stop_reason_.empty() ? "event loop ended" : stop_reason_);
   if (csv_) csv_->Close();
-  if (!opt_.out_dir.empty()) {
+  {
     const GatewayStats s = Stats();
     summary_.duration_s = s.sim_time_s;
     summary_.extra["steps"] = s.steps;
@@ -818,6 +816,8 @@ void Gateway::Impl::Finish() {
     summary_.extra["loop_latency_p50_ms"] = s.loop_latency.p50_ms;
     summary_.extra["loop_latency_p99_ms"] = s.loop_latency.p99_ms;
     summary_.extra["loop_latency_max_ms"] = s.loop_latency.max_ms;
+  }
+  if (!opt_.out_dir.empty()) {
     try {
       sim::WriteSummaryJson(opt_.out_dir, summary_);
     } catch (const std::exception& e) {
@@ -879,6 +879,7 @@ Gateway::Gateway(GatewayOptions options, std::unique_ptr<sim::PlantInterface> pl
 Gateway::~Gateway() = default;
 void Gateway::Run() { impl_->Run(); }
 void Gateway::Stop() { impl_->Stop(); }
+sim::RunSummary Gateway::summary() const { return impl_->Summary(); }
 GatewayStats Gateway::stats() const { return impl_->Stats(); }
 
 }  // namespace hils::gateway

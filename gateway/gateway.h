@@ -34,6 +34,7 @@
 
 #include "config/loader/register_map.h"
 #include "sim/plant_interface.h"
+#include "sim/results/kpi.h"
 
 namespace hils::gateway {
 
@@ -109,6 +110,9 @@ class Gateway {
   uint16_t http_port() const { return http_port_; }
   /// Thread-safe snapshot of the counters.
   GatewayStats stats() const;
+  /// What summary.json holds (and the KPIs), complete once Run() has returned; call it only
+  /// then (from the thread that joined Run's).
+  sim::RunSummary summary() const;
 
  private:
   class Impl;

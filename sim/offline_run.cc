@@ -89,21 +89,15 @@ RunSummary RunOffline(const Scenario& sc, const OfflineRunOptions& opt) {
     } else {
       cmd.brake = true;
     }
-    if (k % log_every == 0) {
-      const LogRow row = plant.Log();
-      if (csv) csv->Write(row);
-      if (t >= sc.evaluation_start_s - 1e-9) {
-        const SignalFrame& s = row.signals;
-        summary.depth_error_m.Add(At(s, Signal::kManifoldDepth) - row.target_depth_m);
-        summary.velocity_error_mps.Add(At(s, Signal::kManifoldVelocity) -
-                                       At(s, Signal::kLoweringSpeed));
-      }
-    }
+    if (csv && k % log_every == 0) csv->Write(plant.Log());
     if (tty && std::chrono::steady_clock::now() >= next_progress) {
       next_progress += std::chrono::milliseconds(250);
       std::fprintf(stderr, "\r%s: t = %7.1f / %.0f s", sc.name.c_str(), t, duration);
     }
-    if (k < n_steps) plant.Step(cmd);
+    if (k < n_steps) {
+      plant.Step(cmd);
+      AddKpiSample(&summary, plant.truth());  // every step, as the gateway does
+    }
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

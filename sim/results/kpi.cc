@@ -7,6 +7,14 @@
 
 namespace hils::sim {
 
+void AddKpiSample(RunSummary* summary, const SignalFrame& truth) {
+  if (At(truth, Signal::kSimTime) < summary->evaluation_start_s - 1e-9) return;
+  summary->depth_error_m.Add(At(truth, Signal::kManifoldDepth) -
+                             At(truth, Signal::kReferenceDepth));
+  summary->velocity_error_mps.Add(At(truth, Signal::kManifoldVelocity) -
+                                  At(truth, Signal::kLoweringSpeed));
+}
+
 void ErrorStats::Add(double e) {
   peak_ = std::max(peak_, std::abs(e));
   sum_sq_ += e * e;

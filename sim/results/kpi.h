@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "sim/signals.h"
+
 namespace hils::sim {
 
 /// Streaming accumulator of a peak and an RMS.
@@ -38,6 +40,11 @@ struct RunSummary {
   bool lowering = false;                // cases 2-x: velocity error is the headline KPI
   std::map<std::string, double> extra;  // e.g. loop latency, late steps, warnings
 };
+
+/// The one KPI accumulator, for the offline run and the gateway alike: called once per plant
+/// step with the plant's true signals; adds e_d and e_v when sim_time >= evaluation_start_s
+/// (less 1 ns, so a window that starts on a step includes it).
+void AddKpiSample(RunSummary* summary, const SignalFrame& truth);
 
 /// The paper's published figure for a case, where the paper gives one.
 struct PaperKpi {

@@ -12,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include "config/loader/json_reader.h"
 #include "sim/results/kpi.h"
 #include "sim/results/recorder.h"
 
@@ -50,113 +51,6 @@ std::string HtmlEscape(const std::string& s) {
   }
   return o;
 }
-
-// Tolerant reader of the flat JSON object WriteSummaryJson emits.
-class JsonReader {
- public:
-  JsonReader(std::string text, std::string path) : s_(std::move(text)), path_(std::move(path)) {}
-
-  SummaryJson Parse() {
-    SummaryJson out;
-    Expect('{');
-    if (Peek() == '}') return ++i_, out;
-    while (true) {
-      const std::string key = String();
-      Expect(':');
-      const char c = Peek();
-      if (c == '{') {
-        ++i_;
-        if (Peek() == '}') {
-          ++i_;
-        } else {
-          while (true) {
-            const std::string k = String();
-            Expect(':');
-            out.metadata[key == "metadata" ? k : key + "." + k] = Scalar();
-            if (Peek() == ',') {
-              ++i_;
-              continue;
-            }
-            Expect('}');
-            break;
-          }
-        }
-      } else if (c == '"') {
-        out.metadata[key] = String();
-      } else if (s_.compare(i_, 4, "true") == 0 || s_.compare(i_, 5, "false") == 0) {
-        const bool v = s_[i_] == 't';
-        i_ += v ? 4 : 5;
-        out.flags[key] = v;
-      } else if (s_.compare(i_, 4, "null") == 0) {
-        i_ += 4;
-        out.numbers[key] = std::numeric_limits<double>::quiet_NaN();
-      } else {
-        out.numbers[key] = Number();
-      }
-      if (Peek() == ',') {
-        ++i_;
-        continue;
-      }
-      Expect('}');
-      return out;
-    }
-  }
-
- private:
-  [[noreturn]] void Fail(const std::string& what) const {
-    throw std::runtime_error(fmt::format("{}: offset {}: {}", path_, i_, what));
-  }
-  char Peek() {
-    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
-    return i_ < s_.size() ? s_[i_] : '\0';
-  }
-  void Expect(char c) {
-    if (Peek() != c) Fail(fmt::format("expected '{}'", c));
-    ++i_;
-  }
-  std::string String() {
-    Expect('"');
-    std::string o;
-    while (i_ < s_.size() && s_[i_] != '"') {
-      if (s_[i_] == '\\' && i_ + 1 < s_.size()) {
-        const char e = s_[++i_];
-        o += e == 'n' ? '\n' : e == 't' ? '\t' : e;
-      } else {
-        o += s_[i_];
-      }
-      ++i_;
-    }
-    if (i_ >= s_.size()) Fail("unterminated string");
-    ++i_;
-    return o;
-  }
-  double Number() {
-    Peek();
-    size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(s_.substr(i_, 40), &used);
-    } catch (const std::exception&) {
-      Fail("expected a number");
-    }
-    i_ += used;
-    return v;
-  }
-  std::string Scalar() {
-    const char c = Peek();
-    if (c == '"') return String();
-    const size_t start = i_;
-    while (i_ < s_.size() && s_[i_] != ',' && s_[i_] != '}' &&
-           !std::isspace(static_cast<unsigned char>(s_[i_])))
-      ++i_;
-    if (i_ == start) Fail("expected a value");
-    return s_.substr(start, i_ - start);
-  }
-
-  std::string s_;
-  std::string path_;
-  size_t i_ = 0;
-};
 
 // `# key: value` lines of a timeseries.csv.
 std::vector<std::pair<std::string, std::string>> CsvMetadata(const std::string& path) {
@@ -392,7 +286,47 @@ bool IsTimingKey(const std::string& k) {
 
 SummaryJson ReadSummaryJson(const std::string& path) {
   if (!fs::exists(path)) throw std::runtime_error(fmt::format("{}: missing", path));
-  return JsonReader(ReadFile(path), path).Parse();
+  std::string error;
+  const std::optional<config::JsonValue> doc = config::ParseJson(ReadFile(path), &error);
+  if (!doc) throw std::runtime_error(fmt::format("{}: {}", path, error));
+  if (!doc->is_object()) throw std::runtime_error(fmt::format("{}: not a JSON object", path));
+  // Scalars as text: strings as they are, the rest as JSON spells them.
+  const auto text = [](const config::JsonValue& v) -> std::string {
+    switch (v.kind) {
+      case config::JsonValue::Kind::kString:
+        return v.string;
+      case config::JsonValue::Kind::kNumber:
+        return fmt::format("{}", v.number);
+      case config::JsonValue::Kind::kBool:
+        return v.boolean ? "true" : "false";
+      default:
+        return "null";
+    }
+  };
+  SummaryJson out;
+  for (const auto& [key, v] : doc->object) {
+    switch (v.kind) {
+      case config::JsonValue::Kind::kObject:  // "metadata": {...}; other objects as "key.member"
+        for (const auto& [k, m] : v.object)
+          out.metadata[key == "metadata" ? k : key + "." + k] = text(m);
+        break;
+      case config::JsonValue::Kind::kString:
+        out.metadata[key] = v.string;
+        break;
+      case config::JsonValue::Kind::kBool:
+        out.flags[key] = v.boolean;
+        break;
+      case config::JsonValue::Kind::kNull:
+        out.numbers[key] = std::numeric_limits<double>::quiet_NaN();
+        break;
+      case config::JsonValue::Kind::kNumber:
+        out.numbers[key] = v.number;
+        break;
+      case config::JsonValue::Kind::kArray:
+        break;  // summary.json has none
+    }
+  }
+  return out;
 }
 
 std::vector<std::pair<double, double>> Decimate(const std::vector<double>& x,

@@ -28,13 +28,16 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/websocket.hpp>
 
-#include "gateway/web_json.h"
+#include "config/loader/json_reader.h"
 #include "sim/plant.h"
 #include "sim/scenario.h"
 #include "tests/gateway/gateway_test_util.h"
 
 namespace hils::gateway::testing {
 namespace {
+
+using config::JsonValue;
+using config::ParseJson;
 
 namespace asio = boost::asio;
 namespace beast = boost::beast;

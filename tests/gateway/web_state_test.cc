@@ -8,13 +8,16 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "config/loader/json_reader.h"
 #include "gateway/register_image.h"
-#include "gateway/web_json.h"
 #include "gateway/web_state.h"
 #include "tests/gateway/gateway_test_util.h"
 
 namespace hils::gateway::testing {
 namespace {
+
+using config::JsonValue;
+using config::ParseJson;
 
 using ::testing::HasSubstr;
 using ::testing::StartsWith;

@@ -1,5 +1,5 @@
 # Closed-loop integration: real gateway (in-process thread) + soft-PLC over loopback Modbus/TCP.
-set(HILS_ALL_LIBS sim gateway plc_emulator hils_config)
+set(HILS_ALL_LIBS hils_runner sim gateway plc_emulator hils_config)
 hils_add_test(gateway_loop_test LIBS ${HILS_ALL_LIBS})
 hils_add_test(heave_reduction_test LIBS ${HILS_ALL_LIBS})
 hils_add_test(lowering_reduction_test LIBS ${HILS_ALL_LIBS})

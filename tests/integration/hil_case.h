@@ -1,26 +1,20 @@
-// Test helper: one scenario through the full HIL loop in lockstep (gateway thread on an ephemeral
-// loopback port + the soft-PLC running iec_programs/ahc_main.st over Modbus/TCP), the same
-// composition `hils run` uses, with its KPIs read back from the gateway's summary.json.
+// Test helper: one scenario through the full HIL loop in lockstep, by the runner `hils run` uses
+// (runner/hil_runner.h): gateway thread on an ephemeral loopback port + the soft-PLC running
+// iec_programs/ahc_main.st over Modbus/TCP. KPIs come from the run's summary struct.
 #pragma once
 
-#include <atomic>
-#include <chrono>
+#include <unistd.h>
+
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <thread>
 
 #include <gtest/gtest.h>
 
-#include "gateway/gateway.h"
-#include "gateway/register_image.h"
-#include "plc_emulator/runtime/register_map_specs.h"
-#include "plc_emulator/runtime/softplc.h"
-#include "sim/offline_run.h"
-#include "sim/plant.h"
+#include "runner/hil_runner.h"
+#include "sim/results/recorder.h"
 #include "sim/scenario.h"
 
 namespace hils::testing {
@@ -36,12 +30,6 @@ inline std::string Slurp(const std::string& path) {
   std::stringstream ss;
   ss << f.rdbuf();
   return ss.str();
-}
-
-inline double JsonNumber(const std::string& text, const std::string& key) {
-  const auto at = text.find("\"" + key + "\":");
-  if (at == std::string::npos) return NAN;
-  return std::strtod(text.c_str() + at + key.size() + 3, nullptr);
 }
 
 /// gtest parameter name of a case parameter with a `name` member: "case_1-3" -> "case_1_3".
@@ -67,73 +55,24 @@ inline std::string TempDir(const std::string& name) {
 /// Runs `sc` (its duration_s and evaluation_start_s as given) with ahc_mode `mode`
 /// (0 ahc, 1 paper, 2 off) at a 10 ms PLC cycle; writes results into out_dir.
 inline HilKpis RunHil(const sim::Scenario& sc, int mode, const std::string& out_dir) {
-  const std::string root = HILS_SOURCE_DIR;
-  gateway::GatewayOptions go;
-  go.map = gateway::LoadGatewayMap(root + "/config/register_map.yaml");
-  go.port = 0;
-  go.clock = gateway::ClockMode::kLockstep;
-  go.quantum_s = 0.010;
-  go.duration_s = sc.duration_s;
-  go.out_dir = out_dir;
-  go.record_every_s = sc.log_interval_s;
-  go.evaluation_start_s = sc.evaluation_start_s;
-  go.heartbeat_timeout_s = 0;
-  go.metadata = {{"scenario", sc.name}, {"controller", "softplc"}};
-  gateway::Gateway gw(go, sim::MakePlant(sc));
-
-  plc::SoftplcConfig cfg;
-  cfg.program_files = {root + "/iec_programs/ahc_main.st"};
-  cfg.io_file = root + "/config/softplc/ahc_io.yaml";
-  cfg.map_file = root + "/config/register_map.yaml";
-  cfg.modbus.port = gw.port();
-  cfg.runtime.lockstep = true;
-  cfg.runtime.max_cycles = std::lround(sc.duration_s / 0.010);
-  plc::Softplc softplc(cfg, [](const std::string&) {});
-
-  std::atomic<bool> stop{false};
-  const auto t0 = std::chrono::steady_clock::now();
-  std::thread gt([&] {
-    gw.Run();
-    stop = true;
-  });
-  try {
-    // Operator: AHC mode into its holding register before the first scan.
-    const auto specs = plc::SpecsFromMap(go.map);
-    for (const auto& s : specs) {
-      if (s.signal == "ahc_mode" && s.writable) {
-        plc::ModbusTcpOptions o;
-        o.port = gw.port();
-        plc::ModbusTcpTransport op(o);
-        uint16_t r[4];
-        plc::EncodeRegisters(s, mode, r);
-        if (!op.Connect() || op.WriteRegisters(s.address, plc::Width(s), r) != plc::IoStatus::kOk) {
-          throw std::runtime_error("ahc_mode write failed: " + op.last_error());
-        }
-      }
-    }
-  } catch (...) {
-    gw.Stop();
-    gt.join();
-    throw;
-  }
+  runner::HilOptions o;
+  o.controller = runner::Controller::kSoftplc;
+  o.mode = mode == 1 ? "paper" : mode == 2 ? "off" : "ahc";
+  o.out_dir = out_dir;
+  const runner::CaseResult r = runner::RunCase(sc, o);
   HilKpis k;
-  k.plc = softplc.Run(stop);
-  gw.Stop();
-  gt.join();
-  k.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const std::string j = Slurp(out_dir + "/summary.json");
-  k.depth_peak_m = JsonNumber(j, "depth_error_peak_m");
-  k.depth_rms_m = JsonNumber(j, "depth_error_rms_m");
-  k.velocity_peak_mps = JsonNumber(j, "velocity_error_peak_mps");
-  k.velocity_rms_mps = JsonNumber(j, "velocity_error_rms_mps");
+  k.plc = *r.plc;
+  k.wall_s = r.wall_s;
+  k.depth_peak_m = r.summary.depth_error_m.peak();
+  k.depth_rms_m = r.summary.depth_error_m.rms();
+  k.velocity_peak_mps = r.summary.velocity_error_mps.peak();
+  k.velocity_rms_mps = r.summary.velocity_error_mps.rms();
   return k;
 }
 
-/// The same case uncontrolled (the lead's offline plant, controller none), same window.
+/// The same case uncontrolled (the offline plant, controller none), same window.
 inline sim::RunSummary RunUncontrolled(const sim::Scenario& sc) {
-  sim::OfflineRunOptions o;
-  o.controller = "none";
-  return sim::RunOffline(sc, o);
+  return runner::RunUncontrolled(sc, std::nullopt, "").summary;
 }
 
 inline sim::Scenario LoadCase(const std::string& name, double duration_s, double eval_start_s) {

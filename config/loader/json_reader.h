@@ -1,6 +1,7 @@
-// A small JSON reader for the web view's control messages (and the tests that read /api/info
-// and state messages back). RFC 8259: objects, arrays, strings (all escapes, \u surrogate
-// pairs to UTF-8), numbers, true/false/null. Nesting deeper than 64 is refused.
+// The project's one JSON reader: the web view's control messages, summary.json read back by the
+// report, and the tests that read /api/info and state messages back. RFC 8259: objects, arrays,
+// strings (all escapes, \u surrogate pairs to UTF-8), numbers, true/false/null. Nesting deeper
+// than 64 is refused.
 #pragma once
 
 #include <optional>
@@ -9,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-namespace hils::gateway {
+namespace hils::config {
 
 struct JsonValue {
   enum class Kind { kNull, kBool, kNumber, kString, kArray, kObject };
@@ -33,4 +34,4 @@ struct JsonValue {
 /// byte offset) when it is not valid JSON.
 std::optional<JsonValue> ParseJson(std::string_view text, std::string* error = nullptr);
 
-}  // namespace hils::gateway
+}  // namespace hils::config

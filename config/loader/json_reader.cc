@@ -1,10 +1,10 @@
-#include "gateway/web_json.h"
+#include "config/loader/json_reader.h"
 
 #include <cstdlib>
 
 #include <fmt/format.h>
 
-namespace hils::gateway {
+namespace hils::config {
 
 namespace {
 
@@ -274,4 +274,4 @@ std::optional<JsonValue> ParseJson(std::string_view text, std::string* error) {
   return v;
 }
 
-}  // namespace hils::gateway
+}  // namespace hils::config

@@ -1,0 +1,191 @@
+#include "runner/hil_runner.h"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "gateway/gateway.h"
+#include "gateway/register_image.h"
+#include "plc_emulator/runtime/register_map_specs.h"
+#include "plc_emulator/runtime/softplc.h"
+#include "sim/offline_run.h"
+#include "sim/plant.h"
+
+namespace hils::runner {
+namespace {
+
+namespace fs = std::filesystem;
+
+double Seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Operator write of the AHC mode register (an HMI would do this), before the PLC starts.
+void WriteMode(const config::RegisterMap& map, int port, int mode) {
+  const auto specs = plc::SpecsFromMap(map);
+  const auto it = std::find_if(specs.begin(), specs.end(), [](const plc::RegisterSpec& s) {
+    return s.signal == "ahc_mode" && s.writable;
+  });
+  if (it == specs.end()) throw std::runtime_error(map.file + ": no writable ahc_mode entry");
+  plc::ModbusTcpOptions o;
+  o.port = port;
+  plc::ModbusTcpTransport io(o);
+  uint16_t regs[4];
+  plc::EncodeRegisters(*it, mode, regs);
+  if (!io.Connect() ||
+      io.WriteRegisters(it->address, plc::Width(*it), regs) != plc::IoStatus::kOk) {
+    throw std::runtime_error("writing ahc_mode: " + io.last_error());
+  }
+}
+
+CaseResult RunSoftplc(const sim::Scenario& sc, const HilOptions& a) {
+  const std::optional<int> mode = AhcModeValue(a.mode);
+  if (!mode)
+    throw std::invalid_argument(fmt::format("mode: \"{}\" is not one of: ahc, paper, off", a.mode));
+  const double duration = a.duration_s.value_or(sc.duration_s);
+  const double cycle_s = a.cycle_ms * 1e-3;
+  const std::string program =
+      a.program.empty() ? ProjectPath("iec_programs/ahc_main.st") : a.program;
+  const std::string io = a.io.empty() ? ProjectPath("config/softplc/ahc_io.yaml") : a.io;
+  const std::string map = a.map.empty() ? ProjectPath("config/register_map.yaml") : a.map;
+
+  gateway::GatewayOptions go;
+  go.map = gateway::LoadGatewayMap(map);
+  go.listen_address = "127.0.0.1";
+  go.port = 0;
+  go.clock = gateway::ClockMode::kLockstep;
+  go.quantum_s = cycle_s;
+  go.duration_s = duration;
+  go.out_dir = a.out_dir;
+  go.record_every_s = sc.log_interval_s;
+  go.evaluation_start_s = sc.evaluation_start_s;
+  go.heartbeat_timeout_s = 0;  // realtime-only watchdog
+  go.http_listen = a.http;
+  go.http_control = a.http_control;
+  if (!a.web_root.empty()) go.web_root = a.web_root;
+  go.metadata = {{"scenario", sc.name},
+                 {"scenario_file", sc.file},
+                 {"seed", std::to_string(sc.seed)},
+                 {"controller", "softplc"},
+                 {"ahc_mode", a.mode},
+                 {"plc_cycle_ms", fmt::format("{}", a.cycle_ms)},
+                 {"program", program}};
+  gateway::Gateway gw(go, sim::MakePlant(sc));
+  if (!a.http.empty() && a.on_http) a.on_http(gw.http_port());
+
+  plc::SoftplcConfig cfg;
+  cfg.program_files = {program};
+  cfg.io_file = io;
+  cfg.map_file = map;
+  cfg.modbus.port = gw.port();
+  cfg.runtime.cycle_s = cycle_s;
+  cfg.runtime.lockstep = true;
+  cfg.runtime.pace = a.pace;
+  cfg.runtime.max_cycles = std::lround(duration / cycle_s);
+  cfg.runtime.reconnect_min_s = 0.01;
+  cfg.runtime.reconnect_max_s = 0.1;
+  plc::Softplc plc(cfg, [&](const std::string& s) {
+    if (a.log) a.log(s);
+  });
+
+  std::atomic<bool> stop{false};
+  const auto t0 = std::chrono::steady_clock::now();
+  std::thread gt([&] {
+    gw.Run();  // returns at duration_s of plant time (or Stop())
+    stop = true;
+  });
+  CaseResult r;
+  try {
+    WriteMode(go.map, gw.port(), *mode);
+    r.plc = plc.Run(stop);
+  } catch (...) {
+    gw.Stop();
+    gt.join();
+    throw;
+  }
+  gw.Stop();
+  gt.join();
+  r.wall_s = Seconds(t0);
+  r.name = sc.name;
+  r.controller = Controller::kSoftplc;
+  r.mode = a.mode;
+  r.out_dir = a.out_dir;
+  r.summary = gw.summary();
+  if (!a.out_dir.empty()) std::ofstream(a.out_dir + "/softplc.json") << r.plc->ToJson() << "\n";
+  return r;
+}
+
+CaseResult RunOfflineCase(const sim::Scenario& sc, Controller c, std::optional<double> duration_s,
+                          const std::string& out_dir) {
+  sim::OfflineRunOptions o;
+  o.controller = ControllerName(c);
+  o.duration_s = duration_s;
+  o.out_dir = out_dir;
+  const auto t0 = std::chrono::steady_clock::now();
+  CaseResult r;
+  r.summary = sim::RunOffline(sc, o);
+  r.wall_s = Seconds(t0);
+  r.name = sc.name;
+  r.controller = c;
+  r.out_dir = out_dir;
+  return r;
+}
+
+}  // namespace
+
+std::optional<Controller> ControllerFromName(const std::string& name) {
+  if (name == "softplc") return Controller::kSoftplc;
+  if (name == "reference") return Controller::kReference;
+  if (name == "none") return Controller::kNone;
+  return std::nullopt;
+}
+
+std::string ControllerName(Controller c) {
+  switch (c) {
+    case Controller::kSoftplc:
+      return "softplc";
+    case Controller::kReference:
+      return "reference";
+    case Controller::kNone:
+      return "none";
+  }
+  return "?";
+}
+
+std::optional<int> AhcModeValue(const std::string& mode) {
+  if (mode == "ahc") return 0;
+  if (mode == "paper") return 1;
+  if (mode == "off") return 2;
+  return std::nullopt;
+}
+
+sim::KpiFigures CaseResult::figures() const {
+  sim::KpiFigures k = sim::FiguresOf(summary);
+  k.name = name;
+  k.controller =
+      controller == Controller::kSoftplc ? "softplc, mode " + mode : ControllerName(controller);
+  return k;
+}
+
+CaseResult RunCase(const sim::Scenario& sc, const HilOptions& options) {
+  if (options.controller == Controller::kSoftplc) return RunSoftplc(sc, options);
+  return RunOfflineCase(sc, options.controller, options.duration_s, options.out_dir);
+}
+
+CaseResult RunUncontrolled(const sim::Scenario& sc, std::optional<double> duration_s,
+                           const std::string& out_dir) {
+  return RunOfflineCase(sc, Controller::kNone, duration_s, out_dir);
+}
+
+std::string ProjectPath(const std::string& rel) {
+  if (fs::exists(rel)) return rel;
+  return std::string(HILS_SOURCE_DIR) + "/" + rel;
+}
+
+}  // namespace hils::runner
