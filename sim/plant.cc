@@ -149,10 +149,10 @@ VesselModel BuildVesselModel(const Scenario& sc) {
   // load hanging from the tip (all weights above the centre of buoyancy).
   const hydro::FrequencyDomainMassModel hull = hydro::HullMassModel(dbr);
   crane::ShipLoading ship;
-  ship.displacement_kg = dbr.rho_kg_m3 * dbr.volume_m3;
+  ship.displacement_kg = dbr.water_density_kg_m3 * dbr.volume_m3;
   ship.p_OB = dbr.p_OB;
   ship.z_G_m = hull.p_OG.z();
-  ship.gravity_mps2 = dbr.g_m_s2;
+  ship.gravity_mps2 = dbr.gravity_mps2;
   ship.static_tip_load_N = vm.static_tension_N;
   ship.a_inf = dbr.a_inf;
   {

@@ -1,6 +1,10 @@
 #include "sim/scenario.h"
 
 #include <filesystem>
+#include <string_view>
+#include <utility>
+
+#include <fmt/format.h>
 
 namespace hils::sim {
 
@@ -18,11 +22,29 @@ Scenario LoadScenario(const std::string& path) {
     s.evaluation_start_s = ev->Number("start_s", 0.0, 1e6);
     ev->Finish();
   }
-  s.sea = waves::LoadSeaParams(root.Child("sea"));
-  s.vessel = hydro::LoadVesselConfig(root.Child("vessel"));
-  s.crane = crane::LoadCraneParams(root.Child("crane"));
+  // Physical constants: one section, read once, handed to every model (sim/environment.h).
+  const config::Node env = root.Child("environment");
+  s.environment.gravity_mps2 = env.Number("gravity_mps2", 9.7, 9.9);
+  s.environment.water_density_kg_m3 = env.Number("water_density_kg_m3", 990.0, 1050.0);
+  env.Finish();
+  // The per-model copies these keys used to be.
+  const std::pair<const char*, const char*> moved[] = {{"sea", "gravity_m_s2"},
+                                                       {"vessel", "rho_kg_m3"},
+                                                       {"crane", "gravity_mps2"},
+                                                       {"manifold", "gravity_mps2"},
+                                                       {"manifold", "water_density_kg_m3"}};
+  for (const auto& [section, key] : moved) {
+    const auto n = root.OptionalChild(section);
+    if (!n || !n->Has(key)) continue;
+    const bool g = std::string_view(key).find("gravity") != std::string_view::npos;
+    n->Fail(key, fmt::format("moved to environment.{}: one value for every model",
+                             g ? "gravity_mps2" : "water_density_kg_m3"));
+  }
+  s.sea = waves::LoadSeaParams(root.Child("sea"), s.environment);
+  s.vessel = hydro::LoadVesselConfig(root.Child("vessel"), s.environment);
+  s.crane = crane::LoadCraneParams(root.Child("crane"), s.environment);
   s.rope = rope::LoadRopeParams(root.Child("rope"));
-  s.manifold = manifold::LoadManifoldParams(root.Child("manifold"));
+  s.manifold = manifold::LoadManifoldParams(root.Child("manifold"), s.environment);
   s.winch = winch::LoadWinchParams(root.Child("winch"));
   if (const auto sensors = root.OptionalChild("sensors")) {
     s.sensors = LoadSensorParams(*sensors, s.seed);

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <string>
 
+#include "sim/environment.h"
 #include "sim/control/ahc_controller.h"
 #include "sim/crane/crane.h"
 #include "sim/hydro/vessel_hydro.h"
@@ -35,6 +36,7 @@ struct Scenario {
   double duration_s = 600.0;
   double log_interval_s = 0.01;       // timeseries.csv row interval
   double evaluation_start_s = 100.0;  // KPIs are taken over t >= this (after transients)
+  Environment environment;            // g and rho, copied into every model below
   waves::SeaParams sea;
   hydro::VesselConfig vessel;
   crane::CraneParams crane;

@@ -9,6 +9,9 @@ duration_s: 600.0
 log_interval_s: 0.01
 evaluation:
   start_s: 100.0
+environment:                 # physical constants, one value for every model
+  gravity_mps2: 9.81
+  water_density_kg_m3: 1025.0
 sea:
   kind: regular
   height_m: 1.0
@@ -18,7 +21,6 @@ sea:
   ramp_s: 20.0
 vessel:
   source: builtin_osv
-  rho_kg_m3: 1025.0
   draft_m: 6.0
   block_coefficient: 0.70
   kg_m: 6.2

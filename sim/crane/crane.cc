@@ -254,7 +254,7 @@ ArmParams LoadArm(const config::Node& n, ArmParams a) {
 }
 }  // namespace
 
-CraneParams LoadCraneParams(const config::Node& n) {
+CraneParams LoadCraneParams(const config::Node& n, const Environment& env) {
   constexpr double kDeg = std::numbers::pi / 180.0;
   CraneParams p;
   if (n.Has("pedestal_base_m")) {
@@ -270,7 +270,7 @@ CraneParams LoadCraneParams(const config::Node& n) {
   if (auto c = n.OptionalChild("upper_arm")) p.upper = LoadArm(*c, p.upper);
   p.del_step_s = n.Number("del_step_s", 1e-4, 0.05, p.del_step_s);
   p.constraint_tolerance = n.Number("constraint_tolerance", 1e-14, 1e-4, p.constraint_tolerance);
-  p.gravity_mps2 = n.Number("gravity_mps2", 9.7, 9.9, p.gravity_mps2);
+  p.gravity_mps2 = env.gravity_mps2;
   n.Finish();
   return p;
 }

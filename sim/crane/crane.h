@@ -12,6 +12,7 @@
 
 #include <Eigen/Dense>
 
+#include "sim/environment.h"
 #include "config/loader/config_node.h"
 #include "sim/multibody/multibody.h"
 
@@ -125,6 +126,6 @@ Vector3d TipVelocity(const CraneModel& m, const CraneState& s);
 /// slew_deg, pedestal_height_m, pedestal_mass_t, pedestal_radius_m, boom_foot_offset_m,
 /// lower_arm / upper_arm {length_m, mass_t, elevation_deg, cog_fraction, section_width_m,
 /// section_height_m}, del_step_s, constraint_tolerance, gravity_mps2.
-CraneParams LoadCraneParams(const config::Node& node);
+CraneParams LoadCraneParams(const config::Node& node, const Environment& env = {});
 
 }  // namespace hils::sim::crane

@@ -73,9 +73,9 @@ FrequencyDomainMassModel HullMassModel(const HydroDatabase& db) {
 }
 
 Matrix6d FullRestoring(const HydroDatabase& db, const FrequencyDomainMassModel& mass) {
-  const double buoyancy_N = db.rho_kg_m3 * db.g_m_s2 * db.volume_m3;
+  const double buoyancy_N = db.water_density_kg_m3 * db.gravity_mps2 * db.volume_m3;
   return db.c_waterplane +
-         GravityBuoyancyRestoring(buoyancy_N, db.p_OB, mass.mass_kg * db.g_m_s2, mass.p_OG) +
+         GravityBuoyancyRestoring(buoyancy_N, db.p_OB, mass.mass_kg * db.gravity_mps2, mass.p_OG) +
          mass.c_extra;
 }
 

@@ -30,8 +30,8 @@ using Matrix6cd = Eigen::Matrix<std::complex<double>, 6, 6>;
 /// and covering [0, 360) (wrap-around interpolation).
 struct HydroDatabase {
   std::string source;  ///< e.g. "wamit:/path/fpso" or "strip:osv"
-  double rho_kg_m3 = 1025.0;
-  double g_m_s2 = 9.81;
+  double water_density_kg_m3 = 1025.0;
+  double gravity_mps2 = 9.81;
   std::vector<double> omega_rad_s;     ///< finite wave frequencies (rad/s)
   std::vector<Matrix6d> added_mass;    ///< A(w) (kg, kg m, kg m^2), one per omega
   std::vector<Matrix6d> damping;       ///< B(w) (kg/s, ...), one per omega

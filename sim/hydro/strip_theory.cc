@@ -304,9 +304,9 @@ HullStations OsvStations(const OsvParticulars& p) {
 HydroDatabase BuildStripTheoryDatabase(const OsvParticulars& p) {
   HydroDatabase db;
   db.source = "strip:osv";
-  db.rho_kg_m3 = p.rho_kg_m3;
-  db.g_m_s2 = p.g_m_s2;
-  const double rho = p.rho_kg_m3, g = p.g_m_s2;
+  db.water_density_kg_m3 = p.water_density_kg_m3;
+  db.gravity_mps2 = p.gravity_mps2;
+  const double rho = p.water_density_kg_m3, g = p.gravity_mps2;
   const HullStations h = OsvStations(p);
   const size_t ns = h.sections.size();
   const double dx = h.dx_m;

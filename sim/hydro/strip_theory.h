@@ -41,8 +41,8 @@ struct OsvParticulars {
   double r_xx_over_b = 0.38;
   double r_yy_over_l = 0.25;
   double r_zz_over_l = 0.25;
-  double rho_kg_m3 = 1025.0;
-  double g_m_s2 = 9.81;
+  double water_density_kg_m3 = 1025.0;
+  double gravity_mps2 = 9.81;
   int n_sections = 25;
   int n_frequencies = 60;
   double omega_min_rad_s = 0.1;

@@ -9,11 +9,12 @@
 
 namespace hils::sim::hydro {
 
-VesselConfig LoadVesselConfig(const config::Node& n) {
+VesselConfig LoadVesselConfig(const config::Node& n, const Environment& env) {
   VesselConfig c;
   const std::string src = n.Choice("source", {"builtin_osv", "wamit"}, "builtin_osv");
-  c.rho_kg_m3 = n.Number("rho_kg_m3", 990.0, 1050.0, 1025.0);
-  c.osv.rho_kg_m3 = c.rho_kg_m3;
+  c.water_density_kg_m3 = env.water_density_kg_m3;
+  c.osv.water_density_kg_m3 = env.water_density_kg_m3;
+  c.osv.gravity_mps2 = env.gravity_mps2;
   if (src == "wamit") {
     c.source = VesselConfig::Source::kWamit;
     std::filesystem::path base = n.String("wamit_base");
@@ -44,10 +45,10 @@ VesselConfig LoadVesselConfig(const config::Node& n) {
 
 std::shared_ptr<const HydroDatabase> BuildHydroDatabase(const VesselConfig& c) {
   if (c.source == VesselConfig::Source::kWamit) {
-    return std::make_shared<const HydroDatabase>(LoadWamit(c.wamit_base, c.rho_kg_m3));
+    return std::make_shared<const HydroDatabase>(LoadWamit(c.wamit_base, c.water_density_kg_m3));
   }
   OsvParticulars p = c.osv;
-  p.rho_kg_m3 = c.rho_kg_m3;
+  p.water_density_kg_m3 = c.water_density_kg_m3;
   return std::make_shared<const HydroDatabase>(BuildStripTheoryDatabase(p));
 }
 
@@ -59,9 +60,9 @@ VesselHydroParams MakeVesselHydroParams(std::shared_ptr<const HydroDatabase> db,
   p.database = db;
   p.a_inf = db->a_inf;
   p.c_waterplane = db->c_waterplane;
-  p.buoyancy_N = db->rho_kg_m3 * db->g_m_s2 * db->volume_m3;
+  p.buoyancy_N = db->water_density_kg_m3 * db->gravity_mps2 * db->volume_m3;
   p.p_OB = db->p_OB;
-  p.displacement_mass_kg = db->rho_kg_m3 * db->volume_m3;
+  p.displacement_mass_kg = db->water_density_kg_m3 * db->volume_m3;
   p.dt_s = dt_s;
   p.b_visc = mass.b_visc;
   if (config.roll_damping_ratio > 0.0 && p.b_visc(3, 3) == 0.0) {

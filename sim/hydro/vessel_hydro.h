@@ -22,6 +22,7 @@
 
 #include <Eigen/Dense>
 
+#include "sim/environment.h"
 #include "sim/hydro/hydro_database.h"
 #include "sim/hydro/radiation.h"
 #include "sim/hydro/strip_theory.h"
@@ -40,7 +41,7 @@ using Vector7d = Eigen::Matrix<double, 7, 1>;
 struct VesselConfig {
   enum class Source { kBuiltinOsv, kWamit } source = Source::kBuiltinOsv;
   std::string wamit_base;  ///< e.g. ".../fpso/fpso" (no extension)
-  double rho_kg_m3 = 1025.0;
+  double water_density_kg_m3 = 1025.0;
   OsvParticulars osv;                ///< built-in OSV hull and loading (strip theory)
   double roll_damping_ratio = 0.05;  ///< linear viscous roll damping, fraction of critical
   /// DP station keeping in surge, sway, yaw as a linear spring-damper with this undamped
@@ -52,11 +53,11 @@ struct VesselConfig {
   double max_wave_step_s = 0.01;
 };
 
-/// Reads a `vessel:` section: source (builtin_osv|wamit), wamit_base, rho_kg_m3, draft_m,
+/// Reads a `vessel:` section: source (builtin_osv|wamit), wamit_base, water_density_kg_m3, draft_m,
 /// block_coefficient, kg_m, roll_radius_of_gyration_over_b, pitch_/yaw_radius_of_gyration_over_l,
 /// roll_damping_ratio, radiation_max_order, radiation_target_error. Relative wamit_base paths
 /// are taken from the scenario file's folder.
-VesselConfig LoadVesselConfig(const config::Node& node);
+VesselConfig LoadVesselConfig(const config::Node& node, const Environment& env = {});
 
 /// The hull's hydrodynamic database for a config (strip theory or WAMIT import).
 std::shared_ptr<const HydroDatabase> BuildHydroDatabase(const VesselConfig& config);

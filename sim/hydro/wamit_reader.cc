@@ -72,10 +72,10 @@ double AfterKey(const Lines& f, const std::string& key, int which) {
 
 }  // namespace
 
-HydroDatabase LoadWamit(const std::string& base, double rho_kg_m3) {
+HydroDatabase LoadWamit(const std::string& base, double water_density_kg_m3) {
   HydroDatabase db;
   db.source = "wamit:" + base;
-  db.rho_kg_m3 = rho_kg_m3;
+  db.water_density_kg_m3 = water_density_kg_m3;
 
   // .gdf: ULEN GRAV on line 2, ISX ISY on line 3.
   const Lines gdf = ReadLines(base + ".gdf");
@@ -84,9 +84,9 @@ HydroDatabase LoadWamit(const std::string& base, double rho_kg_m3) {
   const auto sym = Numbers(gdf, 2);
   if (ug.size() < 2 || sym.size() < 2) Bad(gdf, 1, "expected 'ULEN GRAV' and 'ISX ISY'");
   const double L = ug[0];
-  db.g_m_s2 = ug[1];
+  db.gravity_mps2 = ug[1];
   const bool sym_y = sym[1] != 0;
-  const double rho = rho_kg_m3, g = db.g_m_s2;
+  const double rho = water_density_kg_m3, g = db.gravity_mps2;
 
   // .out: volume and centre of buoyancy.
   const Lines out = ReadLines(base + ".out");

@@ -23,7 +23,7 @@ namespace hils::sim::hydro {
 
 /// Loads `base`.1, .3, .hst, .frc, .gdf and .out (e.g. base = ".../fpso/fpso"). Throws
 /// std::runtime_error "file:line: message" on a missing file or malformed line.
-HydroDatabase LoadWamit(const std::string& base, double rho_kg_m3 = 1025.0);
+HydroDatabase LoadWamit(const std::string& base, double water_density_kg_m3 = 1025.0);
 
 /// One WAMIT .4 (or .3) record set, dimensional: rao[{period_s, heading_deg}] = 6 complex.
 struct WamitRaoTable {

@@ -25,10 +25,10 @@ double DnvPlateAddedMassCoefficient(double b_over_a) {
   return kCa[i - 1] + t * (kCa[i] - kCa[i - 1]);
 }
 
-double DnvPlateAddedMass(double side1_m, double side2_m, double rho_kg_m3, double perforation_pct) {
+double DnvPlateAddedMass(double side1_m, double side2_m, double water_density_kg_m3, double perforation_pct) {
   const double a = std::min(side1_m, side2_m), b = std::max(side1_m, side2_m);
   const double v_ref = 0.25 * std::numbers::pi * a * a * b;  // V_R = (pi/4) a^2 b
-  const double solid = rho_kg_m3 * DnvPlateAddedMassCoefficient(b / a) * v_ref;
+  const double solid = water_density_kg_m3 * DnvPlateAddedMassCoefficient(b / a) * v_ref;
   // DNV-RP-H103 Sec. 4.6.4.3, perforation ratio p in %.
   const double p = perforation_pct;
   if (p <= 5.0) return solid;
@@ -68,15 +68,15 @@ ManifoldState Step(const ManifoldParams& p, const ManifoldState& s, const Manifo
   return out;
 }
 
-ManifoldParams LoadManifoldParams(const config::Node& n) {
+ManifoldParams LoadManifoldParams(const config::Node& n, const Environment& env) {
   ManifoldParams p;
   p.mass_kg = n.Number("mass_t", 0.1, 1e5, p.mass_kg / 1e3) * 1e3;
   p.length_m = n.Number("length_m", 0.1, 500.0, p.length_m);
   p.width_m = n.Number("width_m", 0.1, 500.0, p.width_m);
   p.height_m = n.Number("height_m", 0.1, 500.0, p.height_m);
   p.displaced_volume_m3 = n.Number("displaced_volume_m3", 0.0, 1e6, p.displaced_volume_m3);
-  p.water_density_kg_m3 = n.Number("water_density_kg_m3", 900.0, 1100.0, p.water_density_kg_m3);
-  p.gravity_mps2 = n.Number("gravity_mps2", 9.7, 9.9, p.gravity_mps2);
+  p.water_density_kg_m3 = env.water_density_kg_m3;
+  p.gravity_mps2 = env.gravity_mps2;
   p.added_mass_model = n.Choice("added_mass_model", {"paper", "dnv"}, p.added_mass_model);
   if (p.added_mass_model == "dnv") {
     p.perforation_pct = n.Number("perforation_pct", 0.0, 50.0, 0.0);

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "sim/environment.h"
 #include "config/loader/config_node.h"
 
 namespace hils::sim::manifold {
@@ -45,7 +46,7 @@ struct ManifoldInputs {
 /// DNV-RP-H103 Table A-2 added-mass coefficient C_A of a rectangular plate, b/a >= 1.
 double DnvPlateAddedMassCoefficient(double b_over_a);
 /// DNV-RP-H103 heave added mass of a solid/perforated rectangular plate a x b, kg.
-double DnvPlateAddedMass(double side1_m, double side2_m, double rho_kg_m3, double perforation_pct);
+double DnvPlateAddedMass(double side1_m, double side2_m, double water_density_kg_m3, double perforation_pct);
 
 /// Submerged fraction f of the height (1 = fully submerged).
 double SubmergedFraction(const ManifoldParams& p, double z_m);
@@ -61,6 +62,6 @@ ManifoldState Step(const ManifoldParams& p, const ManifoldState& s, const Manifo
 /// height_m, displaced_volume_m3, added_mass_model (paper|dnv), added_mass_z_t (paper model),
 /// perforation_pct (dnv), added_mass_x_t, added_mass_y_t, drag_coeff_x|y|z, area_x|y|z_m2,
 /// water_density_kg_m3, gravity_mps2. With `dnv`, added_mass_z_kg is computed here.
-ManifoldParams LoadManifoldParams(const config::Node& node);
+ManifoldParams LoadManifoldParams(const config::Node& node, const Environment& env = {});
 
 }  // namespace hils::sim::manifold

@@ -22,15 +22,15 @@ double JonswapSpectrum(double omega_rad_s, double hs_m, double tp_s, double gamm
   return a_gamma * pm * std::pow(gamma, std::exp(-0.5 * r * r));
 }
 
-double WaveNumber(double omega_rad_s, double water_depth_m, double g_m_s2) {
-  const double k_deep = omega_rad_s * omega_rad_s / g_m_s2;
+double WaveNumber(double omega_rad_s, double water_depth_m, double gravity_mps2) {
+  const double k_deep = omega_rad_s * omega_rad_s / gravity_mps2;
   if (!std::isfinite(water_depth_m) || k_deep * water_depth_m > 20.0) return k_deep;
   // Start from the shallow/deep blend (Hunt 1979 style guess), then Newton.
-  double k = std::max(k_deep, omega_rad_s / std::sqrt(g_m_s2 * water_depth_m));
+  double k = std::max(k_deep, omega_rad_s / std::sqrt(gravity_mps2 * water_depth_m));
   for (int it = 0; it < 50; ++it) {
     const double th = std::tanh(k * water_depth_m);
-    const double f = g_m_s2 * k * th - omega_rad_s * omega_rad_s;
-    const double df = g_m_s2 * (th + k * water_depth_m * (1.0 - th * th));
+    const double f = gravity_mps2 * k * th - omega_rad_s * omega_rad_s;
+    const double df = gravity_mps2 * (th + k * water_depth_m * (1.0 - th * th));
     const double dk = f / df;
     k -= dk;
     if (std::abs(dk) < 1e-14 * k) break;
@@ -43,7 +43,7 @@ Sea MakeSea(const SeaParams& p, uint64_t seed) {
   sea.ramp_s = p.ramp_s;
   if (p.kind == SeaKind::kRegular && p.height_m > 0.0) {
     const double w = 2.0 * kPi / p.period_s;
-    sea.components.push_back({0.5 * p.height_m, w, WaveNumber(w, p.water_depth_m, p.g_m_s2),
+    sea.components.push_back({0.5 * p.height_m, w, WaveNumber(w, p.water_depth_m, p.gravity_mps2),
                               p.phase_rad, p.heading_rad});
   } else if (p.kind == SeaKind::kJonswap && p.hs_m > 0.0) {
     std::mt19937_64 rng(seed);
@@ -57,7 +57,7 @@ Sea MakeSea(const SeaParams& p, uint64_t seed) {
       const double phase = 2.0 * kPi * unit(rng);
       const double a = std::sqrt(2.0 * JonswapSpectrum(w, p.hs_m, p.tp_s, p.gamma) * dw);
       sea.components.push_back(
-          {a, w, WaveNumber(w, p.water_depth_m, p.g_m_s2), phase, p.heading_rad});
+          {a, w, WaveNumber(w, p.water_depth_m, p.gravity_mps2), phase, p.heading_rad});
     }
   }
   return sea;
@@ -86,13 +86,13 @@ double ZerothMoment(const Sea& sea) {
   return m0;
 }
 
-SeaParams LoadSeaParams(const config::Node& n) {
+SeaParams LoadSeaParams(const config::Node& n, const Environment& env) {
   SeaParams p;
   const std::string kind = n.Choice("kind", {"calm", "regular", "jonswap"});
   p.heading_rad = n.Number("heading_deg", -360.0, 360.0, 0.0) * kPi / 180.0;
   if (n.Has("water_depth_m")) p.water_depth_m = n.Number("water_depth_m", 1.0, 1e5);
   p.ramp_s = n.Number("ramp_s", 0.0, 3600.0, 0.0);
-  p.g_m_s2 = n.Number("gravity_m_s2", 9.7, 9.9, 9.81);
+  p.gravity_mps2 = env.gravity_mps2;
   if (kind == "regular") {
     p.kind = SeaKind::kRegular;
     p.height_m = n.Number("height_m", 0.0, 30.0);

@@ -21,6 +21,8 @@
 #include <limits>
 #include <vector>
 
+#include "sim/environment.h"
+
 namespace hils::config {
 class Node;
 }
@@ -44,7 +46,7 @@ struct SeaParams {
   double omega_max_rad_s = 0.0;  ///< JONSWAP band; 0 = 4 wp
   double water_depth_m = std::numeric_limits<double>::infinity();  ///< infinite = deep water
   double ramp_s = 0.0;  ///< start ramp duration (0 = none)
-  double g_m_s2 = 9.81;
+  double gravity_mps2 = 9.81;
 };
 
 /// One Airy component.
@@ -65,7 +67,7 @@ struct Sea {
 /// JONSWAP spectral density S(w) in m^2 s/rad (DNV-RP-C205 eq. 3.5.5).
 double JonswapSpectrum(double omega_rad_s, double hs_m, double tp_s, double gamma);
 /// Wave number k (rad/m) solving w^2 = g k tanh(k h) (Newton); h = inf gives w^2 / g.
-double WaveNumber(double omega_rad_s, double water_depth_m, double g_m_s2 = 9.81);
+double WaveNumber(double omega_rad_s, double water_depth_m, double gravity_mps2 = 9.81);
 /// Draws the sea's components; the same params and seed give the same sea.
 Sea MakeSea(const SeaParams& params, uint64_t seed);
 /// Start ramp factor r(t).
@@ -78,6 +80,6 @@ double ZerothMoment(const Sea& sea);
 /// Reads a `sea:` section. Keys: kind (calm|regular|jonswap); regular: height_m, period_s,
 /// phase_deg; jonswap: hs_m, tp_s, gamma, n_components, omega_min_rad_s, omega_max_rad_s;
 /// all: heading_deg, water_depth_m (absent = deep), ramp_s. Unknown keys are errors.
-SeaParams LoadSeaParams(const config::Node& node);
+SeaParams LoadSeaParams(const config::Node& node, const Environment& env = {});
 
 }  // namespace hils::sim::waves

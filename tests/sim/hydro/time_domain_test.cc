@@ -111,7 +111,7 @@ TEST(TimeDomain, CalmWaterStaysAtRest) {
   EXPECT_EQ(WaveElevationAtOrigin(hp, st.hydro), 0.0);
   // The design displacement balances the hull mass; buoyancy = rho g V.
   EXPECT_NEAR(hp.displacement_mass_kg, hull.mass_kg, 1e-6 * hull.mass_kg);
-  EXPECT_NEAR(hp.buoyancy_N, hp.displacement_mass_kg * db->g_m_s2, 1e-6 * hp.buoyancy_N);
+  EXPECT_NEAR(hp.buoyancy_N, hp.displacement_mass_kg * db->gravity_mps2, 1e-6 * hp.buoyancy_N);
 }
 
 TEST(TimeDomain, FreeDecayRollPeriodMatchesNaturalPeriod) {

@@ -137,8 +137,8 @@ TEST(PlantTest, StaticEquilibriumInCalmWater) {
 TEST(PlantTest, DisplacementCarriesHullCraneAndLoad) {
   const Scenario sc = LoadScenario(ScenarioPath("calm"));
   const VesselModel vm = BuildVesselModel(sc);
-  const double g = vm.db->g_m_s2;
-  EXPECT_NEAR(vm.mass.mass_kg * g + vm.static_tension_N, vm.db->rho_kg_m3 * vm.db->volume_m3 * g,
+  const double g = vm.db->gravity_mps2;
+  EXPECT_NEAR(vm.mass.mass_kg * g + vm.static_tension_N, vm.db->water_density_kg_m3 * vm.db->volume_m3 * g,
               1e-9 * vm.mass.mass_kg * g);
 }
 

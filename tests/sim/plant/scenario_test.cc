@@ -85,5 +85,27 @@ TEST(ScenarioTest, UnknownKeyOutOfRangeAndMissingValue) {
               HasSubstr("operation.target_depth_m: missing value"));
 }
 
+// g and rho live in one section, and every model gets that one value; the per-model keys they
+// used to be are refused with where they went.
+TEST(ScenarioTest, PhysicalConstantsComeFromTheEnvironmentSectionOnly) {
+  const Scenario sc = LoadScenario(kDir + "case_1-3.yaml");
+  EXPECT_EQ(sc.environment.gravity_mps2, 9.81);
+  EXPECT_EQ(sc.environment.water_density_kg_m3, 1025.0);
+  for (double g : {sc.sea.gravity_mps2, sc.crane.gravity_mps2, sc.manifold.gravity_mps2,
+                   sc.vessel.osv.gravity_mps2}) {
+    EXPECT_EQ(g, sc.environment.gravity_mps2);
+  }
+  for (double rho : {sc.vessel.water_density_kg_m3, sc.vessel.osv.water_density_kg_m3,
+                     sc.manifold.water_density_kg_m3}) {
+    EXPECT_EQ(rho, sc.environment.water_density_kg_m3);
+  }
+  EXPECT_THAT(ErrorFor("  source: builtin_osv", "  source: builtin_osv\n  rho_kg_m3: 1025.0"),
+              HasSubstr("vessel.rho_kg_m3: moved to environment.water_density_kg_m3"));
+  EXPECT_THAT(ErrorFor("  kind: regular", "  kind: regular\n  gravity_m_s2: 9.81"),
+              HasSubstr("sea.gravity_m_s2: moved to environment.gravity_mps2"));
+  EXPECT_THAT(ErrorFor("  water_density_kg_m3: 1025.0", "  water_density_kg_m3: 1100.0"),
+              HasSubstr("environment.water_density_kg_m3: 1100 is out of range"));
+}
+
 }  // namespace
 }  // namespace hils::sim
