@@ -27,6 +27,7 @@ class ToyPlant : public sim::PlantInterface {
   void Step(const sim::PlantCommand& cmd) override {
     depth_ += cmd.valve_cmd * dt_s();
     t_ += dt_s();
+    ++n_;
   }
   sim::SignalFrame Sample() const override {
     sim::SignalFrame f{};
@@ -37,6 +38,7 @@ class ToyPlant : public sim::PlantInterface {
     sim::At(f, sim::Signal::kTipHeaveVelocity) = 0.5 * w * std::cos(w * t_);
     sim::At(f, sim::Signal::kRopeTension) = 2e6;
     sim::At(f, sim::Signal::kTargetDepth) = 197.1;
+    sim::At(f, sim::Signal::kSampleId) = static_cast<double>(n_);  // the plant's signal
     return f;
   }
   double initial_target_depth_m() const override { return 197.1; }
@@ -44,6 +46,7 @@ class ToyPlant : public sim::PlantInterface {
   long warnings() const override { return 0; }
 
  private:
+  long n_ = 0;
   double depth_ = 0, t_ = 0;
 };
 

@@ -353,7 +353,6 @@ Gateway::Impl::Impl(GatewayOptions options, std::unique_ptr<sim::PlantInterface>
   if (target_entry_ >= 0) image_.SetSi(target_entry_, cmd_.target_depth_m);
   if (speed_entry_ >= 0) image_.SetSi(speed_entry_, cmd_.lowering_speed_mps);
   frame_ = plant_->Sample();
-  sim::At(frame_, Signal::kSampleId) = 0;
   image_.Publish(frame_);
   sim_time_s_ = sim::At(frame_, Signal::kSimTime);
 
@@ -570,11 +569,11 @@ void Gateway::Impl::StepOnce() {
   frame_ = plant_->Sample();
   sim_time_s_ = sim::At(frame_, Signal::kSimTime);
   sim_time_atomic_ = sim_time_s_;
-  sim::At(frame_, Signal::kSampleId) = static_cast<double>(n);
-  auto status = StatusBits(sim::At(frame_, Signal::kPlantStatus));
-  status |= sim::kStatusRunning;
-  if (safe_) status |= sim::kStatusSafeState;
-  sim::At(frame_, Signal::kPlantStatus) = status;
+  // One owner per signal (sim/signals.h): sample_id and the plant's status bits, the safe-state
+  // bit among them (from the command the plant was stepped with), are the plant's; the gateway
+  // adds only its own running bit and the PLC's registers.
+  sim::At(frame_, Signal::kPlantStatus) =
+      StatusBits(sim::At(frame_, Signal::kPlantStatus)) | sim::kStatusRunning;
   sim::At(frame_, Signal::kPlcHeartbeat) = EntrySi(heartbeat_entry_);
   sim::At(frame_, Signal::kSampleIdEcho) = EntrySi(echo_entry_);
   sim::At(frame_, Signal::kStepRequest) = EntrySi(step_entry_);

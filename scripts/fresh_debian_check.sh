@@ -94,7 +94,7 @@ chroot "$root" /usr/bin/env -i HOME=/root LANG=C.UTF-8 TERM=dumb CI=true \
                 echo "== bash scripts/test.sh" && bash scripts/test.sh' >"$log" 2>&1
 rc=$?
 set -e
-grep -E '^(== |ctest: |skipped: |  skipped )|^(The following tests)|\(Failed\)|\*\*\*Failed|reduction' \
+grep -E '^(== |ctest: |skipped|  skipped)|^(The following tests)|\(Failed\)|\*\*\*Failed|reduction' \
   "$log" | tail -40 >&2 || true
 echo "fresh_debian_check: exit $rc (full transcript: $log)" >&2
 exit "$rc"

@@ -11,7 +11,9 @@
 
 namespace hils::sim {
 
-/// Standard signal names (ARCHITECTURE.md), plus a few extra plant outputs.
+/// Standard signal names (docs/architecture.md), plus a few extra plant outputs. Each has one
+/// owner: the plant (sim/), the operator (target depth, lowering speed, ahc_mode, through the
+/// gateway's registers) or the PLC (valve_cmd, plc_heartbeat, sample_id_echo, step_request).
 enum class Signal : int {
   kSimTime = 0,       // s
   kManifoldDepth,     // m below still water, positive down
@@ -29,7 +31,7 @@ enum class Signal : int {
   kWinchSpeed,        // m/s, rope speed, positive = pay out
   kPlantStatus,       // bit field, see PlantStatusBit
   kPlcHeartbeat,      // counter written by the PLC
-  kSampleId,          // plant step counter, stamped each step
+  kSampleId,          // plant step counter, stamped by the plant each step
   kSampleIdEcho,      // sample id the PLC used for its latest output
   kStepRequest,       // lockstep trigger written by the PLC
   kWaveElevation,     // m, at the vessel reference point
@@ -41,7 +43,8 @@ enum class Signal : int {
 
 inline constexpr int kSignalCount = static_cast<int>(Signal::kCount);
 
-/// Bits of Signal::kPlantStatus.
+/// Bits of Signal::kPlantStatus: kStatusRunning is the gateway's (its loop is stepping the
+/// plant); the others are the plant's (safe state: the command it was stepped with).
 enum PlantStatusBit : uint32_t {
   kStatusRunning = 1u << 0,
   kStatusRopeSlack = 1u << 1,

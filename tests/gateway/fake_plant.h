@@ -71,7 +71,9 @@ class FakePlant : public sim::PlantInterface {
     sim::At(f, Signal::kValveCmd) = cmd.safe_state ? 0.0 : cmd.valve_cmd;
     sim::At(f, Signal::kTargetDepth) = cmd.target_depth_m;
     sim::At(f, Signal::kLoweringSpeed) = cmd.lowering_speed_mps;
-    sim::At(f, Signal::kPlantStatus) = sim::kStatusRunning;
+    sim::At(f, Signal::kPlantStatus) =
+        sim::kStatusRunning | (cmd.safe_state ? sim::kStatusSafeState : 0u);
+    sim::At(f, Signal::kSampleId) = static_cast<double>(n);  // the plant stamps its steps
     return f;
   }
 

@@ -30,6 +30,7 @@ class ToyPlant : public sim::PlantInterface {
     last_ = cmd;
     depth_ += (cmd.safe_state ? 0.0 : cmd.valve_cmd) * 1.0 * dt_s();
     t_ += dt_s();
+    ++n_;
   }
   sim::SignalFrame Sample() const override {
     sim::SignalFrame f{};
@@ -39,6 +40,8 @@ class ToyPlant : public sim::PlantInterface {
     sim::At(f, Signal::kLoweringSpeed) = last_.lowering_speed_mps;
     sim::At(f, Signal::kValveCmd) = last_.valve_cmd;
     sim::At(f, Signal::kRopePayout) = 100 + depth_;
+    sim::At(f, Signal::kSampleId) = static_cast<double>(n_);  // the plant stamps its steps
+    if (last_.safe_state) sim::At(f, Signal::kPlantStatus) = sim::kStatusSafeState;
     return f;
   }
   double initial_target_depth_m() const override { return 10.0; }
@@ -47,6 +50,7 @@ class ToyPlant : public sim::PlantInterface {
 
  private:
   double depth_ = 0.0, t_ = 0.0;
+  long n_ = 0;
   sim::PlantCommand last_;
 };
 
