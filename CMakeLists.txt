@@ -11,6 +11,11 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 add_compile_options(-Wall -Wextra)
+# scripts/setup.sh (and so CI) builds with -Werror: a warning fails the build.
+option(HILS_WERROR "Treat compiler warnings as errors" OFF)
+if(HILS_WERROR)
+  add_compile_options(-Werror)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

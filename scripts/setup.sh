@@ -49,5 +49,5 @@ else
 fi
 
 JOBS=$(nproc)
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DHILS_WERROR=ON >/dev/null
 cmake --build build -j"$JOBS"

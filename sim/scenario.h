@@ -9,9 +9,9 @@
 #include <cstdint>
 #include <string>
 
-#include "sim/environment.h"
 #include "sim/control/ahc_controller.h"
 #include "sim/crane/crane.h"
+#include "sim/environment.h"
 #include "sim/hydro/vessel_hydro.h"
 #include "sim/manifold/manifold.h"
 #include "sim/rope/rope.h"

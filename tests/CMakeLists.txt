@@ -5,3 +5,7 @@ foreach(dir ${TEST_SUBDIRS})
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# Style: every tracked C++ source is clang-formatted (.clang-format); CI runs it with the rest.
+add_test(NAME style_clang_format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_format.sh)
+set_tests_properties(style_clang_format PROPERTIES SKIP_RETURN_CODE 77 LABELS style)

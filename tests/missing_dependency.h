@@ -16,8 +16,8 @@ inline bool InCi() {
 }  // namespace hils::testing
 
 // Returns from the test: FAIL() under CI=true, GTEST_SKIP() otherwise; `what` names the tool.
-#define HILS_MISSING_DEPENDENCY(what)                                                      \
-  do {                                                                                     \
+#define HILS_MISSING_DEPENDENCY(what)                                                       \
+  do {                                                                                      \
     if (::hils::testing::InCi()) FAIL() << "missing dependency (CI=true: fails): " << what; \
-    GTEST_SKIP() << "missing dependency: " << what;                                        \
+    GTEST_SKIP() << "missing dependency: " << what;                                         \
   } while (0)

@@ -184,7 +184,8 @@ std::vector<double> Node::Numbers(const std::string& key, double min, double max
   for (size_t i = 0; i < n.size(); ++i) {
     const std::string k = fmt::format("{}[{}]", key, i);
     const double v = ParseNumber(n[i], k);
-    if (v < min || v > max) FailAt(n[i], k, fmt::format("{} is out of range [{}, {}]", v, min, max));
+    if (v < min || v > max)
+      FailAt(n[i], k, fmt::format("{} is out of range [{}, {}]", v, min, max));
     out.push_back(v);
   }
   return out;

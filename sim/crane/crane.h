@@ -12,8 +12,8 @@
 
 #include <Eigen/Dense>
 
-#include "sim/environment.h"
 #include "config/loader/config_node.h"
+#include "sim/environment.h"
 #include "sim/multibody/multibody.h"
 
 namespace hils::sim::crane {

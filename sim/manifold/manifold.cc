@@ -25,7 +25,8 @@ double DnvPlateAddedMassCoefficient(double b_over_a) {
   return kCa[i - 1] + t * (kCa[i] - kCa[i - 1]);
 }
 
-double DnvPlateAddedMass(double side1_m, double side2_m, double water_density_kg_m3, double perforation_pct) {
+double DnvPlateAddedMass(double side1_m, double side2_m, double water_density_kg_m3,
+                         double perforation_pct) {
   const double a = std::min(side1_m, side2_m), b = std::max(side1_m, side2_m);
   const double v_ref = 0.25 * std::numbers::pi * a * a * b;  // V_R = (pi/4) a^2 b
   const double solid = water_density_kg_m3 * DnvPlateAddedMassCoefficient(b / a) * v_ref;

@@ -14,8 +14,8 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "sim/environment.h"
 #include "config/loader/config_node.h"
+#include "sim/environment.h"
 
 namespace hils::sim::manifold {
 
@@ -46,7 +46,8 @@ struct ManifoldInputs {
 /// DNV-RP-H103 Table A-2 added-mass coefficient C_A of a rectangular plate, b/a >= 1.
 double DnvPlateAddedMassCoefficient(double b_over_a);
 /// DNV-RP-H103 heave added mass of a solid/perforated rectangular plate a x b, kg.
-double DnvPlateAddedMass(double side1_m, double side2_m, double water_density_kg_m3, double perforation_pct);
+double DnvPlateAddedMass(double side1_m, double side2_m, double water_density_kg_m3,
+                         double perforation_pct);
 
 /// Submerged fraction f of the height (1 = fully submerged).
 double SubmergedFraction(const ManifoldParams& p, double z_m);

@@ -75,9 +75,10 @@ TEST(InteropTest, PymodbusReadsEveryEntryWritesRoundTripAndGetsEachException) {
       "/usr/bin/python3 " + SourcePath("scripts/gateway_pymodbus_check.py") + " --port " +
       std::to_string(g.port()) + " --map " + SourcePath("config/register_map.yaml"));
   if (out.status == 2) {
-    HILS_MISSING_DEPENDENCY("pymodbus or yaml under /usr/bin/python3 (python3-pymodbus, "
-                            "python3-yaml): "
-                            << out.text);
+    HILS_MISSING_DEPENDENCY(
+        "pymodbus or yaml under /usr/bin/python3 (python3-pymodbus, "
+        "python3-yaml): "
+        << out.text);
   }
   ASSERT_EQ(out.status, 0) << out.text;
 
@@ -137,7 +138,8 @@ std::optional<double> MbpollValue(const std::string& text, int address) {
 }
 
 TEST(InteropTest, MbpollReadsEveryEntryAndWritesRoundTrip) {
-  if (RunCommand("mbpoll -V").status != 0) HILS_MISSING_DEPENDENCY("mbpoll (apt-get install mbpoll)");
+  if (RunCommand("mbpoll -V").status != 0)
+    HILS_MISSING_DEPENDENCY("mbpoll (apt-get install mbpoll)");
   GatewayOptions o = TestOptions(ClockMode::kLockstep);
   const config::RegisterMap map = o.map;
   RunningGateway g(std::move(o));

@@ -138,8 +138,8 @@ TEST(PlantTest, DisplacementCarriesHullCraneAndLoad) {
   const Scenario sc = LoadScenario(ScenarioPath("calm"));
   const VesselModel vm = BuildVesselModel(sc);
   const double g = vm.db->gravity_mps2;
-  EXPECT_NEAR(vm.mass.mass_kg * g + vm.static_tension_N, vm.db->water_density_kg_m3 * vm.db->volume_m3 * g,
-              1e-9 * vm.mass.mass_kg * g);
+  EXPECT_NEAR(vm.mass.mass_kg * g + vm.static_tension_N,
+              vm.db->water_density_kg_m3 * vm.db->volume_m3 * g, 1e-9 * vm.mass.mass_kg * g);
 }
 
 // The crane multibody about its equilibrium is the frequency domain's rigid vessel: with
