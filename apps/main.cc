@@ -1,4 +1,4 @@
-// hils: the AHC-HILS command line. See README.md and ARCHITECTURE.md.
+// hils: the AHC-HILS command line. See README.md and docs/architecture.md.
 #include <cstdio>
 #include <exception>
 

@@ -1,6 +1,6 @@
 // Views of a register map for commissioning (`hils regmap show|export`): a text table, CSV,
-// Markdown (docs/register_map.md is generated with it), the ARCHITECTURE JSON array, and a TIA
-// Portal SCL external source for a Siemens S7-1200/1500 MB_CLIENT.
+// Markdown (docs/register_map.md is generated with it), the JSON array of docs/architecture.md, and
+// a TIA Portal SCL external source for a Siemens S7-1200/1500 MB_CLIENT.
 #pragma once
 
 #include <string>
@@ -15,7 +15,8 @@ std::string FormatTable(const config::RegisterMap& map);
 std::string ExportCsv(const config::RegisterMap& map);
 /// `source` names the map in the generated header (e.g. "config/register_map.yaml").
 std::string ExportMarkdown(const config::RegisterMap& map, const std::string& source);
-/// ARCHITECTURE.md's JSON array; memory blocks carry "kind": "memory" and "count".
+/// The JSON array of docs/architecture.md ("Register map"); memory blocks carry "kind": "memory"
+/// and "count".
 std::string ExportJson(const config::RegisterMap& map);
 /// SCL external source: a non-optimized global DB laid out like the registers (so MB_CLIENT
 /// writes straight into it) and an FB that runs the MB_CLIENT requests in sequence.

@@ -1,5 +1,5 @@
 // The Modbus register map: the single source of addresses for the gateway, the soft-PLC and the
-// tools (ARCHITECTURE.md "Register map").
+// tools (docs/architecture.md "Register map").
 //
 // A map is a list of entries, each bound to a plant signal, plus unbound memory blocks. Values on
 // the wire are in the entry's edge unit (deg, kN, %, ...), optionally integer-scaled:

@@ -1,8 +1,8 @@
 // Results folder writer: timeseries.csv (flushed row by row) and summary.json.
 //
 // timeseries.csv: optional `# key: value` metadata lines, one header row with units in the column
-// names (ARCHITECTURE.md), then one row per logged step. Values are SI inside and converted to the
-// column's edge unit (deg, kN, %) here, once. Rows are written with a fixed format, so a
+// names (docs/architecture.md), then one row per logged step. Values are SI inside and converted to
+// the column's edge unit (deg, kN, %) here, once. Rows are written with a fixed format, so a
 // deterministic run gives a byte-identical file.
 #pragma once
 

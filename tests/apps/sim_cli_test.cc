@@ -1,5 +1,5 @@
 // `hils sim` as a user runs it: bad scenarios fail with file:line and write nothing; Ctrl-C leaves
-// complete results; the CSV follows the ARCHITECTURE contract.
+// complete results; the CSV follows the contract in docs/architecture.md.
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
