@@ -13,6 +13,8 @@ bool Within(float x, float lo, float hi) { return x >= lo && x <= hi; }  // fals
 
 }  // namespace
 
+// Long (about 150 lines) on purpose: it mirrors AHC_CONTROL's body statement by statement, so the
+// two read side by side; helpers would break that correspondence.
 AhcScanState Scan(const AhcLawParams& p, const AhcScanState& state, const AhcScanInputs& in) {
   AhcScanState s = state;
 

@@ -354,6 +354,8 @@ std::vector<std::pair<double, double>> Decimate(const std::vector<double>& x,
   return o;
 }
 
+// Long (about 170 lines) on purpose: it reads and checks every input first, then writes the page
+// top to bottom in document order (KPI table, figures, scenario, metadata, timing).
 ReportFiles WriteReport(const std::string& dir) {
   if (!fs::is_directory(dir))
     throw std::runtime_error(fmt::format("{}: not a results folder (does not exist)", dir));
