@@ -345,7 +345,31 @@ TExpr Compiler::RealArg(TExpr x, const std::string& fname) {
   return x;
 }
 
+// The standard functions, one helper per family, tried in this order; a helper returns
+// nullopt for a name outside its family.
 TExpr Compiler::CompileBuiltin(const Expr& callee, const Expr& call, Scope& s) {
+  const std::string& n = callee.name;
+  const std::string& text = callee.text;
+  if (n == "__NOW") {
+    BuiltinArgs(call, s, {}, false, text, 0);
+    TExpr r;
+    r.type = time_t_;
+    r.node = std::make_unique<NowNode>();
+    return r;
+  }
+  if (std::optional<TExpr> r = NumericBuiltin(callee, call, s)) return std::move(*r);
+  if (std::optional<TExpr> r = SelectionBuiltin(callee, call, s)) return std::move(*r);
+  if (std::optional<TExpr> r = BitBuiltin(callee, call, s)) return std::move(*r);
+  if (std::optional<TExpr> r = ConversionBuiltin(callee, call, s)) return std::move(*r);
+  if (pous_.count(n)) {
+    Fail(callee.loc, "ST040",
+         "'" + text + "' is a function block type: declare an instance and call that");
+  }
+  Fail(callee.loc, "ST040", "unknown function '" + text + "'");
+}
+
+// SQRT, LN, LOG, EXP, SIN, COS, TAN, ASIN, ACOS, ATAN; ABS, EXPT, MOVE.
+std::optional<TExpr> Compiler::NumericBuiltin(const Expr& callee, const Expr& call, Scope& s) {
   const std::string& n = callee.name;
   const std::string& text = callee.text;
   static const std::map<std::string, MathFn> kMath = {
@@ -354,12 +378,6 @@ TExpr Compiler::CompileBuiltin(const Expr& callee, const Expr& call, Scope& s) {
       {"TAN", MathFn::kTan},   {"ASIN", MathFn::kAsin}, {"ACOS", MathFn::kAcos},
       {"ATAN", MathFn::kAtan}};
   TExpr r;
-  if (n == "__NOW") {
-    BuiltinArgs(call, s, {}, false, text, 0);
-    r.type = time_t_;
-    r.node = std::make_unique<NowNode>();
-    return r;
-  }
   if (auto it = kMath.find(n); it != kMath.end()) {
     auto args = BuiltinArgs(call, s, {"IN"}, false, text, 1);
     TExpr x = RealArg(std::move(args[0]), text);
@@ -429,6 +447,14 @@ TExpr Compiler::CompileBuiltin(const Expr& callee, const Expr& call, Scope& s) {
     Materialize(args[0]);
     return std::move(args[0]);
   }
+  return std::nullopt;
+}
+
+// MIN, MAX, LIMIT, SEL, MUX.
+std::optional<TExpr> Compiler::SelectionBuiltin(const Expr& callee, const Expr& call, Scope& s) {
+  const std::string& n = callee.name;
+  const std::string& text = callee.text;
+  TExpr r;
   if (n == "MIN" || n == "MAX" || n == "LIMIT") {
     const bool lim = n == "LIMIT";
     auto args = lim ? BuiltinArgs(call, s, {"MN", "IN", "MX"}, false, text, 3)
@@ -537,6 +563,14 @@ TExpr Compiler::CompileBuiltin(const Expr& callee, const Expr& call, Scope& s) {
     });
     return FinishBuiltin(std::move(r), call.loc);
   }
+  return std::nullopt;
+}
+
+// SHL, SHR, ROL, ROR.
+std::optional<TExpr> Compiler::BitBuiltin(const Expr& callee, const Expr& call, Scope& s) {
+  const std::string& n = callee.name;
+  const std::string& text = callee.text;
+  TExpr r;
   if (n == "SHL" || n == "SHR" || n == "ROL" || n == "ROR") {
     auto args = BuiltinArgs(call, s, {"IN", "N"}, false, text, 2);
     TExpr x = std::move(args[0]);
@@ -562,6 +596,14 @@ TExpr Compiler::CompileBuiltin(const Expr& callee, const Expr& call, Scope& s) {
     });
     return FinishBuiltin(std::move(r), call.loc);
   }
+  return std::nullopt;
+}
+
+// TRUNC, ROUND, <REAL>_TRUNC_<INT>; <A>_TO_<B>, TO_<B>.
+std::optional<TExpr> Compiler::ConversionBuiltin(const Expr& callee, const Expr& call, Scope& s) {
+  const std::string& n = callee.name;
+  const std::string& text = callee.text;
+  TExpr r;
   // TRUNC, ROUND, <REAL>_TRUNC_<INT>
   {
     std::string from_name, to_name = "DINT";
@@ -629,11 +671,7 @@ TExpr Compiler::CompileBuiltin(const Expr& callee, const Expr& call, Scope& s) {
       return FinishBuiltin(std::move(r), call.loc);
     }
   }
-  if (pous_.count(n)) {
-    Fail(callee.loc, "ST040",
-         "'" + text + "' is a function block type: declare an instance and call that");
-  }
-  Fail(callee.loc, "ST040", "unknown function '" + text + "'");
+  return std::nullopt;
 }
 
 TExpr Compiler::CompileCondFrom(TExpr c, const char* what) {

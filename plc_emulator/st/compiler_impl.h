@@ -270,6 +270,10 @@ class Compiler {
   TExpr FinishBuiltin(TExpr r, const Loc& loc);
   TExpr RealArg(TExpr x, const std::string& fname);
   TExpr CompileBuiltin(const Expr& callee, const Expr& call, Scope& s);
+  std::optional<TExpr> NumericBuiltin(const Expr& callee, const Expr& call, Scope& s);
+  std::optional<TExpr> SelectionBuiltin(const Expr& callee, const Expr& call, Scope& s);
+  std::optional<TExpr> BitBuiltin(const Expr& callee, const Expr& call, Scope& s);
+  std::optional<TExpr> ConversionBuiltin(const Expr& callee, const Expr& call, Scope& s);
   TExpr CompileCondFrom(TExpr c, const char* what);
 };
 
