@@ -3,6 +3,7 @@
 // beside the paper's (docs/softplc.md). The cases themselves run in runner/hil_runner.h, which
 // the integration tests call too.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -105,10 +106,15 @@ int RunMain(const RunArgs& a0) {
         return sim::ReductionPct(peak(r), peak(base));
       };
       const auto pf = sim::PaperFigures(sc.name).reduction_pct;
-      summary.push_back(fmt::format(
-          "  {:<14} {:<9} {:>12.4f} {:>12.4f} {:>9.2f} {:>12.4f} {:>9.2f} {:>8}", sc.name,
-          low ? "velocity" : "heave", peak(base), peak(ctrl), red(ctrl), peak(paper), red(paper),
-          pf && !low ? fmt::format("{:.1f}", *pf) : std::string("-")));
+      // "n/e": not evaluated (no plant step in the evaluation window), never a perfect 0.
+      const auto num = [](double v, int prec) {
+        return std::isfinite(v) ? fmt::format("{:.{}f}", v, prec) : std::string("n/e");
+      };
+      summary.push_back(fmt::format("  {:<14} {:<9} {:>12} {:>12} {:>9} {:>12} {:>9} {:>8}",
+                                    sc.name, low ? "velocity" : "heave", num(peak(base), 4),
+                                    num(peak(ctrl), 4), num(red(ctrl), 2), num(peak(paper), 4),
+                                    num(red(paper), 2),
+                                    pf && !low ? fmt::format("{:.1f}", *pf) : std::string("-")));
     } else {
       const std::string run_dir = a.out.empty() ? dir : a.out;
       const auto run = RunCase(sc, a, a.controller, a.mode, run_dir);

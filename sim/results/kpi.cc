@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -21,7 +22,11 @@ void ErrorStats::Add(double e) {
   ++n_;
 }
 
-double ErrorStats::rms() const { return n_ ? std::sqrt(sum_sq_ / static_cast<double>(n_)) : 0.0; }
+double ErrorStats::peak() const { return n_ ? peak_ : std::numeric_limits<double>::quiet_NaN(); }
+double ErrorStats::rms() const {
+  return n_ ? std::sqrt(sum_sq_ / static_cast<double>(n_))
+            : std::numeric_limits<double>::quiet_NaN();
+}
 
 PaperKpi PaperFigures(const std::string& case_name) {
   // Zhao, Roh & Ham: uncontrolled manifold heave errors of cases 1-1..1-3 and the AHC reductions.
@@ -47,11 +52,13 @@ KpiFigures FiguresOf(const RunSummary& run) {
   k.depth_rms_m = run.depth_error_m.rms();
   k.velocity_peak_mps = run.velocity_error_mps.peak();
   k.velocity_rms_mps = run.velocity_error_mps.rms();
+  k.evaluated_samples = run.depth_error_m.count();
   return k;
 }
 
 double ReductionPct(double peak, double uncontrolled_peak) {
-  return uncontrolled_peak > 0 ? 100.0 * (1.0 - peak / uncontrolled_peak) : 0.0;
+  return uncontrolled_peak > 0 ? 100.0 * (1.0 - peak / uncontrolled_peak)
+                               : std::numeric_limits<double>::quiet_NaN();
 }
 
 std::string FormatKpiTable(const KpiFigures& run, const KpiFigures* uncontrolled) {
@@ -60,11 +67,20 @@ std::string FormatKpiTable(const KpiFigures& run, const KpiFigures* uncontrolled
     return v ? fmt::format("{:.{}f}", *v, prec) : std::string("-");
   };
   const auto row = [](std::string_view label, double v, int prec, const std::string& ref) {
-    return fmt::format("  {:<37} {:>12.{}f} {:>10}\n", label, v, prec, ref);
+    if (!std::isfinite(v))
+      return fmt::format("  {:<37} {:>13} {:>10}\n", label, "not evaluated", ref);
+    return fmt::format("  {:<37} {:>13.{}f} {:>10}\n", label, v, prec, ref);
   };
   std::string out = fmt::format("{} (controller {}, evaluation t >= {:.0f} s of {:.0f} s)\n",
                                 run.name, run.controller, run.evaluation_start_s, run.duration_s);
-  out += fmt::format("  {:<37} {:>12} {:>10}\n", "KPI", "this run", "paper");
+  if (run.evaluated_samples == 0) {
+    out += fmt::format(
+        "  not evaluated: no plant step at t >= {:g} s (evaluation.start_s) in a run of {:g} s\n",
+        run.evaluation_start_s, run.duration_s);
+  } else if (uncontrolled && uncontrolled->evaluated_samples == 0) {
+    out += "  reduction not evaluated: the uncontrolled run has no sample in the window\n";
+  }
+  out += fmt::format("  {:<37} {:>13} {:>10}\n", "KPI", "this run", "paper");
   out += row("depth error peak [m]", run.depth_peak_m, 4,
              uncontrolled ? "-" : opt(paper.uncontrolled_peak_m, 2));
   out += row("depth error RMS [m]", run.depth_rms_m, 4, "-");

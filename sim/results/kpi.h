@@ -16,11 +16,12 @@
 
 namespace hils::sim {
 
-/// Streaming accumulator of a peak and an RMS.
+/// Streaming accumulator of a peak and an RMS. With no sample, both are NaN ("not evaluated",
+/// null in summary.json), never a perfect-looking 0.
 class ErrorStats {
  public:
   void Add(double e);
-  double peak() const { return peak_; }
+  double peak() const;
   double rms() const;
   long count() const { return n_; }
 
@@ -61,11 +62,13 @@ struct KpiFigures {
   double evaluation_start_s = 0.0, duration_s = 0.0;
   bool lowering = false;
   double depth_peak_m = 0.0, depth_rms_m = 0.0, velocity_peak_mps = 0.0, velocity_rms_mps = 0.0;
+  long evaluated_samples = 0;  // plant steps in the window; 0: every KPI above is NaN
   /// The headline peak: the lowering-velocity error for cases 2-x, else the depth error.
   double headline_peak() const { return lowering ? velocity_peak_mps : depth_peak_m; }
 };
 KpiFigures FiguresOf(const RunSummary& run);
-/// Peak-error reduction of `run` against `uncontrolled`, %: 100 (1 - peak / peak_uncontrolled).
+/// Peak-error reduction of `run` against `uncontrolled`, %: 100 (1 - peak / peak_uncontrolled);
+/// NaN when either was not evaluated or the uncontrolled peak is not positive.
 double ReductionPct(double peak, double uncontrolled_peak);
 
 /// A plain-text KPI table of this run beside the paper's figures (and the reduction against the

@@ -56,5 +56,39 @@ TEST(RecorderTest, KpiPeakRmsAndSummary) {
   EXPECT_NE(js.find("\"scenario\": \"case_1-3\""), std::string::npos);
 }
 
+// A run shorter than its evaluation window has no KPI: it says "not evaluated" (and why), and
+// summary.json has null, never a perfect-looking 0 (`hils run --duration 2` printed 0.0000).
+TEST(RecorderTest, NothingEvaluatedIsNotEvaluatedNeverZero) {
+  RunSummary sum;
+  sum.metadata["scenario"] = "case_1-3";
+  sum.evaluation_start_s = 100.0;
+  sum.duration_s = 2.0;
+  SignalFrame f{};
+  for (int k = 1; k <= 2000; ++k) {
+    At(f, Signal::kSimTime) = k * 1e-3;
+    At(f, Signal::kManifoldDepth) = 197.2;  // 0.1 m off, but before the window
+    AddKpiSample(&sum, f);
+  }
+  EXPECT_EQ(sum.depth_error_m.count(), 0);
+  EXPECT_TRUE(std::isnan(sum.depth_error_m.peak()));
+  EXPECT_TRUE(std::isnan(sum.velocity_error_mps.rms()));
+  const KpiFigures k = FiguresOf(sum);
+  EXPECT_EQ(k.evaluated_samples, 0);
+  EXPECT_TRUE(std::isnan(ReductionPct(k.depth_peak_m, 0.7)));
+  const std::string table = FormatKpiTable(sum, &sum);
+  EXPECT_NE(table.find("not evaluated: no plant step at t >= 100 s"), std::string::npos) << table;
+  EXPECT_EQ(table.find("0.0000"), std::string::npos) << table;
+  const std::string dir = testing::TempDir() + "/recorder_not_evaluated";
+  WriteSummaryJson(dir, sum);
+  const std::string js = Slurp(dir + "/summary.json");
+  EXPECT_NE(js.find("\"depth_error_peak_m\": null"), std::string::npos) << js;
+  EXPECT_NE(js.find("\"evaluated_samples\": 0"), std::string::npos) << js;
+  // In the window, the same accumulator counts every step from evaluation_start_s on.
+  At(f, Signal::kSimTime) = 100.0;
+  AddKpiSample(&sum, f);
+  EXPECT_EQ(sum.depth_error_m.count(), 1);
+  EXPECT_NEAR(sum.depth_error_m.peak(), 197.2, 1e-12);  // reference depth 0 in this frame
+}
+
 }  // namespace
 }  // namespace hils::sim
