@@ -167,7 +167,10 @@ void Gateway::Impl::OnWrite(const std::vector<int>& entries) {
       }
     } else if (e == echo_entry_) {
       const double echo = image_.GetSi(e);
-      if (echo != last_echo_) {
+      // Only a real echo is a latency sample: an id the plant has stamped, not the 0 a PLC
+      // holds in its output before its first real one (7 s of "latency" for a PLC that came
+      // 7 s late), nor an id from the future.
+      if (echo != last_echo_ && echo > 0 && echo <= static_cast<double>(steps_)) {
         last_echo_ = echo;
         const double lat_ms = (static_cast<double>(steps_) - echo) * plant_->dt_s() * 1e3;
         std::lock_guard lock(latency_mutex_);

@@ -206,6 +206,27 @@ TEST(GatewayTest, LoopLatencyFromSampleIdEcho) {
   EXPECT_GE(l.p99_ms, l.p50_ms);
 }
 
+// The echo a PLC holds before its first real one (0), or an id the plant never stamped, is no
+// latency sample: a PLC that connected after 0.5 s of plant time showed "max 500 ms" before.
+TEST(GatewayTest, LoopLatencyCountsOnlyRealEchoes) {
+  GatewayOptions o = TestOptions(ClockMode::kLockstep);
+  const config::RegisterMap map = o.map;
+  RunningGateway g(std::move(o));
+  Client c(g.port());
+  ASSERT_TRUE(c.connected());
+  const int step = map.Find("step_request")->address, echo = map.Find("sample_id_echo")->address;
+  for (int i = 0; i < 50; ++i) ASSERT_EQ(modbus_write_register(c.ctx(), step, i), 1);  // 0.5 s
+  uint16_t zero[2] = {0, 0}, future[2] = {0, 60000};
+  ASSERT_EQ(modbus_write_registers(c.ctx(), echo, 2, zero), 2);
+  ASSERT_EQ(modbus_write_registers(c.ctx(), echo, 2, future), 2);
+  EXPECT_EQ(g.gw().stats().loop_latency.samples, 0);
+  uint16_t real[2] = {0, 490};  // 10 steps old: 10 ms
+  ASSERT_EQ(modbus_write_registers(c.ctx(), echo, 2, real), 2);
+  const LatencyStats l = g.gw().stats().loop_latency;
+  EXPECT_EQ(l.samples, 1);
+  EXPECT_DOUBLE_EQ(l.max_ms, 10.0);
+}
+
 TEST(GatewayTest, AllowListRefusesOtherAddressesAtConnect) {
   GatewayOptions o = TestOptions(ClockMode::kLockstep);
   o.allow = {"10.11.12.13"};
