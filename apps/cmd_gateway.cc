@@ -85,6 +85,9 @@ int RunGateway(const Args& a) {
   o.http_rate_hz = a.http_rate_hz;
   o.web_root = a.web_root;
   gateway::Gateway gw(std::move(o), sim::MakePlant(scenario));
+  if (!gw.listen_warning().empty()) {
+    std::fprintf(stderr, "hils gateway: WARNING: %s\n", gw.listen_warning().c_str());
+  }
   std::fprintf(stderr, "hils gateway: %s on %s:%u, clock %s, map %s%s; Ctrl-C to stop\n",
                scenario.name.c_str(), host.c_str(), gw.port(), a.clock.c_str(), a.map.c_str(),
                a.out.empty() ? "" : (", recording to " + a.out).c_str());
@@ -140,7 +143,9 @@ void AddGatewayCommand(CLI::App& app) {
   cmd->add_option("--duration", a.duration_s, "Stop after S s of plant time (0 = until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--out", a.out, "Results folder: timeseries.csv, summary.json, events.log");
-  cmd->add_option("--allow", a.allow, "Only these client IPs (comma-separated)");
+  cmd->add_option("--allow", a.allow,
+                  "Only these clients: IP addresses and CIDR blocks, comma-separated "
+                  "(e.g. 127.0.0.1,10.0.0.0/8)");
   cmd->add_option("--max-clients", a.max_clients, "Concurrent clients")
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();

@@ -27,6 +27,7 @@ std::pair<std::string, uint16_t> ParseListen(const std::string& s) {
 
 Gateway::Impl::Impl(GatewayOptions options, std::unique_ptr<sim::PlantInterface> plant)
     : opt_(std::move(options)),
+      allow_(opt_.allow),
       plant_(std::move(plant)),
       acceptor_(io_),
       tick_(io_),
@@ -65,11 +66,42 @@ Gateway::Impl::Impl(GatewayOptions options, std::unique_ptr<sim::PlantInterface>
   image_.Publish(frame_);
   sim_time_s_ = sim::At(frame_, Signal::kSimTime);
 
-  const tcp::endpoint ep(asio::ip::make_address(opt_.listen_address), opt_.port);
-  acceptor_.open(ep.protocol());
-  acceptor_.set_option(tcp::acceptor::reuse_address(true));
-  acceptor_.bind(ep);
-  acceptor_.listen(asio::socket_base::max_listen_connections);
+  // A numeric address as given; a host name ("localhost") resolved, its IPv4 address first.
+  boost::system::error_code ec;
+  asio::ip::address listen_ip = asio::ip::make_address(opt_.listen_address, ec);
+  if (ec) {
+    tcp::resolver resolver(io_);
+    const auto results = resolver.resolve(opt_.listen_address, "", ec);
+    if (ec || results.empty()) {
+      throw std::runtime_error(fmt::format("listen address \"{}\": {}", opt_.listen_address,
+                                           ec ? ec.message() : "no address"));
+    }
+    listen_ip = results.begin()->endpoint().address();
+    for (const auto& r : results) {
+      if (r.endpoint().address().is_v4()) {
+        listen_ip = r.endpoint().address();
+        break;
+      }
+    }
+  }
+  const tcp::endpoint ep(listen_ip, opt_.port);
+  try {
+    acceptor_.open(ep.protocol());
+    acceptor_.set_option(tcp::acceptor::reuse_address(true));
+    acceptor_.bind(ep);
+    acceptor_.listen(asio::socket_base::max_listen_connections);
+  } catch (const boost::system::system_error& e) {
+    throw std::runtime_error(fmt::format("Modbus listener {}:{}: {}", listen_ip.to_string(),
+                                         opt_.port, e.code().message()));
+  }
+  if (!IsLoopback(listen_ip)) {
+    listen_warning_ = fmt::format(
+        "listening on {}, not loopback: any host that reaches it can {} the plant{}",
+        listen_ip.to_string(), opt_.allow.empty() ? "read and write" : "try to reach",
+        opt_.allow.empty() ? ", and no --allow restricts who (give --allow ADDRESS[/BITS])"
+                           : " (--allow restricts who is served)");
+    Event("warning", listen_warning_);
+  }
 
   if (!opt_.http_listen.empty()) {
     if (!(opt_.http_rate_hz >= 1.0 && opt_.http_rate_hz <= 100.0)) {
@@ -382,5 +414,6 @@ void Gateway::Run() { impl_->Run(); }
 void Gateway::Stop() { impl_->Stop(); }
 sim::RunSummary Gateway::summary() const { return impl_->Summary(); }
 GatewayStats Gateway::stats() const { return impl_->Stats(); }
+const std::string& Gateway::listen_warning() const { return impl_->listen_warning(); }
 
 }  // namespace hils::gateway

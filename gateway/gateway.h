@@ -48,7 +48,7 @@ struct GatewayOptions {
   double quantum_s = 0.010;  // lockstep: plant time per step_request
   double duration_s = 0.0;   // plant time after which Run() returns; 0 = until Stop()
   int max_clients = 16;
-  std::vector<std::string> allow;    // client IPs allowed; empty = any
+  std::vector<std::string> allow;    // client IPs and CIDR blocks allowed; empty = any
   double idle_timeout_s = 60.0;      // no request for this long -> disconnect; 0 = never
   double frame_timeout_s = 0.5;      // half a frame pending this long -> disconnect
   double heartbeat_timeout_s = 1.0;  // realtime watchdog; 0 = off
@@ -106,6 +106,8 @@ class Gateway {
   void Stop();
   /// The bound port (useful with port 0).
   uint16_t port() const { return port_; }
+  /// Non-empty when the Modbus listener is not on loopback: what to tell the user.
+  const std::string& listen_warning() const;
   /// The bound web view port; 0 without http_listen.
   uint16_t http_port() const { return http_port_; }
   /// Thread-safe snapshot of the counters.

@@ -25,6 +25,7 @@
 
 #include "config/loader/json.h"
 #include "config/loader/json_reader.h"
+#include "gateway/allow_list.h"
 #include "gateway/event_log.h"
 #include "gateway/gateway.h"
 #include "gateway/modbus.h"
@@ -69,6 +70,7 @@ class Gateway::Impl : public WriteListener, public WebBackend {
     asio::post(io_, [this] { Shutdown("stop requested"); });
   }
   GatewayStats Stats() const;
+  const std::string& listen_warning() const { return listen_warning_; }
   const sim::RunSummary& Summary() const { return summary_; }
   uint16_t port() const { return acceptor_.local_endpoint().port(); }
   uint16_t http_port() const { return web_ ? web_->port() : 0; }
@@ -108,6 +110,8 @@ class Gateway::Impl : public WriteListener, public WebBackend {
   double EntrySi(int entry) const { return entry >= 0 ? image_.GetSi(entry) : 0.0; }
 
   GatewayOptions opt_;
+  AllowList allow_;             // opt_.allow, parsed (throws on a bad entry)
+  std::string listen_warning_;  // non-loopback listen address
   std::unique_ptr<sim::PlantInterface> plant_;
   asio::io_context io_{1};  // one thread runs everything
   tcp::acceptor acceptor_;

@@ -187,8 +187,7 @@ void Gateway::Impl::OnAccept(tcp::socket socket) {
   }
   const std::string ip = addr.to_string();
   const std::string peer = fmt::format("{}:{}", ip, remote.port());
-  if (!opt_.allow.empty() &&
-      std::find(opt_.allow.begin(), opt_.allow.end(), ip) == opt_.allow.end()) {
+  if (!allow_.Allows(addr)) {
     ++refused_;
     Event("refused", fmt::format("{}: not in --allow", peer));
     socket.close(ec);

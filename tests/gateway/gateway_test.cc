@@ -14,6 +14,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "gateway/allow_list.h"
 #include "sim/results/recorder.h"
 #include "tests/gateway/gateway_test_util.h"
 
@@ -245,6 +246,68 @@ TEST(GatewayTest, AllowListAdmitsListedAddress) {
   Client c(g.port());
   uint16_t r[2];
   EXPECT_EQ(modbus_read_input_registers(c.ctx(), 0, 2, r), 2);
+}
+
+// --allow takes CIDR blocks (IPv4 and IPv6) and refuses anything else at start, naming the entry:
+// `--allow plc1` was taken silently and then refused every client.
+TEST(GatewayTest, AllowListTakesCidrBlocksAndRefusesNames) {
+  namespace ip = boost::asio::ip;
+  const AllowList list({"10.0.0.0/8", "192.168.1.7", "fd00::/8"});
+  EXPECT_TRUE(list.Allows(ip::make_address("10.200.3.4")));
+  EXPECT_TRUE(list.Allows(ip::make_address("::ffff:10.1.2.3")));  // IPv4-mapped
+  EXPECT_TRUE(list.Allows(ip::make_address("192.168.1.7")));
+  EXPECT_FALSE(list.Allows(ip::make_address("192.168.1.8")));
+  EXPECT_FALSE(list.Allows(ip::make_address("11.0.0.1")));
+  EXPECT_TRUE(list.Allows(ip::make_address("fd12::1")));
+  EXPECT_FALSE(list.Allows(ip::make_address("fe80::1")));
+  EXPECT_TRUE(AllowList({"0.0.0.0/0"}).Allows(ip::make_address("8.8.8.8")));
+  EXPECT_TRUE(AllowList().Allows(ip::make_address("8.8.8.8")));
+  for (const char* bad : {"plc1", "10.0.0.0/33", "10.0.0.0/", "::1/129", "10.0.0.0/8x"}) {
+    try {
+      AllowList l({bad});
+      ADD_FAILURE() << bad << " was taken";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_THAT(e.what(), HasSubstr(bad));
+    }
+  }
+  // The gateway refuses to start with it, and admits a loopback client through 127.0.0.0/8.
+  GatewayOptions bad = TestOptions(ClockMode::kLockstep);
+  bad.allow = {"plc1"};
+  EXPECT_THROW(Gateway(std::move(bad), std::make_unique<FakePlant>()), std::invalid_argument);
+  GatewayOptions o = TestOptions(ClockMode::kLockstep);
+  o.allow = {"127.0.0.0/8"};
+  RunningGateway g(std::move(o));
+  Client c(g.port());
+  uint16_t r[2];
+  EXPECT_EQ(modbus_read_input_registers(c.ctx(), 0, 2, r), 2);
+}
+
+// `localhost` resolves (it failed with "Invalid argument"); a port in use names the address;
+// a listener off loopback says so.
+TEST(GatewayTest, ListenResolvesNamesAndBindErrorsNameTheAddress) {
+  GatewayOptions o = TestOptions(ClockMode::kLockstep);
+  o.listen_address = "localhost";
+  RunningGateway g(std::move(o));
+  EXPECT_TRUE(g.gw().listen_warning().empty());
+  Client c(g.port());
+  uint16_t r[2];
+  EXPECT_EQ(modbus_read_input_registers(c.ctx(), 0, 2, r), 2);
+  GatewayOptions busy = TestOptions(ClockMode::kLockstep);
+  busy.listen_address = "127.0.0.1";
+  busy.port = g.port();
+  try {
+    Gateway second(std::move(busy), std::make_unique<FakePlant>());
+    ADD_FAILURE() << "bound a port in use";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("127.0.0.1:" + std::to_string(g.port())));
+    EXPECT_THAT(e.what(), HasSubstr("in use"));
+  }
+  GatewayOptions wide = TestOptions(ClockMode::kLockstep);
+  wide.listen_address = "0.0.0.0";
+  wide.port = 0;
+  Gateway open_gw(std::move(wide), std::make_unique<FakePlant>());
+  EXPECT_THAT(open_gw.listen_warning(), HasSubstr("not loopback"));
+  EXPECT_THAT(open_gw.listen_warning(), HasSubstr("no --allow"));
 }
 
 TEST(GatewayTest, MaxClientsRefusesTheNextOne) {
