@@ -86,6 +86,12 @@ int RunSoftplc(const Args& a) {
   const plc::RuntimeReport rep = plc->Run(g_stop);
   std::fputs(rep.Format().c_str(), stdout);
   if (!a.json_out.empty()) std::ofstream(a.json_out) << rep.ToJson() << "\n";
+  if (rep.scans == 0) {
+    // Never a silent success: a soft-PLC that never ran its program against the plant.
+    std::fprintf(stderr, "softplc: never connected to %s (%lld cycles, link down in all of them)\n",
+                 a.connect.c_str(), static_cast<long long>(rep.link_down_cycles));
+    return 3;
+  }
   return rep.stopped ? 1 : 0;
 }
 
@@ -113,7 +119,9 @@ void AddSoftplcCommand(CLI::App& app) {
   cmd->add_option("--rt-priority", args->rt_priority, "SCHED_FIFO priority (needs privileges)")
       ->check(CLI::Range(0, 99));
   cmd->add_option("--json", args->json_out, "write the final report as JSON to FILE");
-  cmd->footer("SIGUSR1 prints the timing report; SIGINT/SIGTERM stop with outputs safe.");
+  cmd->footer(
+      "SIGUSR1 prints the timing report; SIGINT/SIGTERM stop with outputs safe.\n"
+      "Exit: 0 ran, 1 PLC in STOP, 2 program does not compile, 3 never connected.");
   cmd->callback([args] { ExitCode() = RunSoftplc(*args); });
 }
 

@@ -113,5 +113,15 @@ TEST(SimCliTest, CsvFollowsTheContract) {
   EXPECT_TRUE(fs::exists(out + "/summary.json"));
 }
 
+// A soft-PLC that never reached its plant is no success: exit 3 and a line that says so (it
+// exited 0 before). Port 1 on loopback refuses at once.
+TEST(SimCliTest, SoftplcThatNeverConnectsExitsNonZero) {
+  const CliRun r =
+      Hils({"softplc", "--program", std::string(HILS_SOURCE_DIR) + "/iec_programs/ahc_main.st",
+            "--connect", "127.0.0.1:1", "--cycles", "20"});
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("never connected to 127.0.0.1:1"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace hils
