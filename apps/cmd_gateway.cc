@@ -51,6 +51,7 @@ struct Args {
   int max_clients = 16;
   std::string http, web_root = DefaultWebRoot();
   bool http_control = false;
+  bool no_fast_trip = false;
   double http_rate_hz = 25.0;
 };
 
@@ -73,6 +74,7 @@ int RunGateway(const Args& a) {
   o.allow = SplitCommas(a.allow);
   o.idle_timeout_s = a.idle_timeout_s;
   o.heartbeat_timeout_s = a.heartbeat_timeout_ms * 1e-3;
+  o.trip_on_plc_disconnect = !a.no_fast_trip;
   o.out_dir = a.out;
   o.record_every_s = a.record_every_ms > 0 ? a.record_every_ms * 1e-3 : scenario.log_interval_s;
   o.evaluation_start_s = scenario.evaluation_start_s;
@@ -155,6 +157,9 @@ void AddGatewayCommand(CLI::App& app) {
   cmd->add_option("--heartbeat-timeout-ms", a.heartbeat_timeout_ms,
                   "Realtime: safe state when plc_heartbeat is unchanged this long (0 = off)")
       ->capture_default_str();
+  cmd->add_flag("--no-fast-trip", a.no_fast_trip,
+                "Do not enter the safe state at once when the valve_cmd writer disconnects "
+                "(the heartbeat watchdog still does)");
   cmd->add_option("--record-every-ms", a.record_every_ms,
                   "timeseries.csv row period (default: the scenario's log interval)");
   cmd->add_option("--http", a.http,

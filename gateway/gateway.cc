@@ -183,6 +183,7 @@ void Gateway::Impl::OnWrite(const std::vector<int>& entries) {
   for (int e : entries) {
     if (e == valve_entry_) {
       cmd_.valve_cmd = std::clamp(image_.GetSi(e), -1.0, 1.0);
+      if (writing_peer_) valve_writer_ = *writing_peer_;
     } else if (e == target_entry_) {
       cmd_.target_depth_m = image_.GetSi(e);
     } else if (e == speed_entry_) {
@@ -192,7 +193,7 @@ void Gateway::Impl::OnWrite(const std::vector<int>& entries) {
       if (hb != last_heartbeat_) {
         last_heartbeat_ = hb;
         last_heartbeat_step_ = steps_;
-        if (safe_ && opt_.clock == ClockMode::kRealtime) {
+        if (safe_) {  // a watchdog trip (realtime) or a fast trip (either clock)
           safe_ = false;
           Event("safety", "PLC heartbeat back: leaving safe state");
         }
@@ -217,6 +218,16 @@ void Gateway::Impl::OnWrite(const std::vector<int>& entries) {
   if (step && opt_.clock == ClockMode::kLockstep && running_) {
     for (long i = 0; i < quantum_steps_ && running_ && !plant_done_; ++i) StepOnce();
   }
+}
+
+void Gateway::Impl::OnClientGone(const std::string& peer, const std::string& why) {
+  if (peer != valve_writer_) return;
+  valve_writer_.clear();
+  if (!opt_.trip_on_plc_disconnect || !running_ || plant_done_ || safe_) return;
+  safe_ = true;
+  ++safety_events_;
+  Event("safety",
+        fmt::format("valve_cmd writer {} disconnected ({}): safe state at once", peer, why));
 }
 
 void Gateway::Impl::StepOnce() {

@@ -52,9 +52,13 @@ struct GatewayOptions {
   double idle_timeout_s = 60.0;      // no request for this long -> disconnect; 0 = never
   double frame_timeout_s = 0.5;      // half a frame pending this long -> disconnect
   double heartbeat_timeout_s = 1.0;  // realtime watchdog; 0 = off
-  std::string out_dir;               // results folder; empty = no recording
-  double record_every_s = 0.010;     // timeseries.csv row period (plant time)
-  double evaluation_start_s = 0.0;   // KPI window start (summary.json)
+  // Fast trip: when the client that last wrote valve_cmd disconnects while the plant runs, the
+  // winch goes to its safe state at once (the watchdog stays as the second line). Left, like a
+  // watchdog trip, when plc_heartbeat changes again.
+  bool trip_on_plc_disconnect = true;
+  std::string out_dir;              // results folder; empty = no recording
+  double record_every_s = 0.010;    // timeseries.csv row period (plant time)
+  double evaluation_start_s = 0.0;  // KPI window start (summary.json)
   std::vector<std::pair<std::string, std::string>> metadata;  // scenario name, seed, ...
   bool handle_signals = false;  // SIGINT/SIGTERM stop the loop cleanly (the CLI)
 

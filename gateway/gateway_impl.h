@@ -103,6 +103,7 @@ class Gateway::Impl : public WriteListener, public WebBackend {
   std::string StateHead();
   void Shutdown(const std::string& why);
   void CloseSessions(const std::string& why);  // modbus_server.cc
+  void OnClientGone(const std::string& peer, const std::string& why);
   void Finish();
   size_t HandleFrame(const MbapHeader& h, const uint8_t* frame, uint8_t* out,
                      const std::string& peer);
@@ -110,8 +111,10 @@ class Gateway::Impl : public WriteListener, public WebBackend {
   double EntrySi(int entry) const { return entry >= 0 ? image_.GetSi(entry) : 0.0; }
 
   GatewayOptions opt_;
-  AllowList allow_;             // opt_.allow, parsed (throws on a bad entry)
-  std::string listen_warning_;  // non-loopback listen address
+  AllowList allow_;                            // opt_.allow, parsed (throws on a bad entry)
+  std::string listen_warning_;                 // non-loopback listen address
+  const std::string* writing_peer_ = nullptr;  // the client whose request is being applied
+  std::string valve_writer_;                   // the client that last wrote valve_cmd
   std::unique_ptr<sim::PlantInterface> plant_;
   asio::io_context io_{1};  // one thread runs everything
   tcp::acceptor acceptor_;

@@ -36,6 +36,7 @@ class Gateway::Impl::Session : public std::enable_shared_from_this<Session> {
     if (dropped) ++gw_->dropped_;
     --gw_->active_;
     gw_->Event("disconnect", fmt::format("{}: {}", peer_, why));
+    gw_->OnClientGone(peer_, why);
     auto self = shared_from_this();
     gw_->sessions_.remove(self);
   }
@@ -223,7 +224,9 @@ size_t Gateway::Impl::HandleFrame(const MbapHeader& h, const uint8_t* frame, uin
     n = 2;
   } else {
     try {
+      writing_peer_ = &peer;
       n = HandlePdu(image_, {pdu, pdu_len}, out + kMbapSize, this, &exc, &reason);
+      writing_peer_ = nullptr;
     } catch (const std::exception& e) {
       out[kMbapSize] = static_cast<uint8_t>(pdu[0] | kExceptionFlag);
       out[kMbapSize + 1] = static_cast<uint8_t>(Exception::kServerDeviceFailure);

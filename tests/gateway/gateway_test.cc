@@ -184,6 +184,55 @@ TEST(GatewayTest, RealtimeHeartbeatWatchdogEntersAndLeavesSafeState) {
   EXPECT_EQ(g.gw().stats().safety_events, 1);
 }
 
+// Fast trip: the PLC (the client that writes valve_cmd) dies: safe state follows within a few
+// plant steps, not after the 1 s heartbeat timeout (the winch ran the last command for a second
+// after a kill -9), and the event names the client. Switched off, only the watchdog trips.
+TEST(GatewayTest, ValveWriterDisconnectTripsSafeStateAtOnce) {
+  for (const bool trip : {true, false}) {
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("hils_gw_fast_trip_" + std::to_string(getpid()) + (trip ? "_on" : "_off"));
+    std::filesystem::remove_all(dir);
+    GatewayOptions o = TestOptions(ClockMode::kRealtime);
+    o.heartbeat_timeout_s = 5.0;  // far away: only the fast trip can act within the test
+    o.trip_on_plc_disconnect = trip;
+    o.out_dir = dir.string();
+    const config::RegisterMap map = o.map;
+    RunningGateway g(std::move(o));
+    Client observer(g.port());
+    {
+      Client plc(g.port());
+      ASSERT_TRUE(plc.connected());
+      uint16_t valve[2];
+      PutRealAbcd(40.0f, valve);
+      ASSERT_EQ(modbus_write_registers(plc.ctx(), map.Find("valve_cmd")->address, 2, valve), 2);
+      ASSERT_EQ(modbus_write_register(plc.ctx(), map.Find("plc_heartbeat")->address, 1), 1);
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      EXPECT_NEAR(ReadEntry(observer, *map.Find("winch_speed")), 0.4, 1e-6);
+    }  // the PLC's connection closes here
+    // The observer (it never wrote valve_cmd) comes and goes without effect.
+    bool safe = false;
+    for (int i = 0; i < 100 && !safe; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      safe = g.gw().stats().safe_state;
+    }
+    EXPECT_EQ(safe, trip);
+    EXPECT_EQ(ReadEntry(observer, *map.Find("winch_speed")) == 0.0, trip);
+    EXPECT_EQ(g.gw().stats().safety_events, trip ? 1 : 0);
+    if (trip) {
+      std::ifstream ev(dir / "events.log");
+      std::stringstream text;
+      text << ev.rdbuf();
+      EXPECT_THAT(text.str(), HasSubstr("safety: valve_cmd writer 127.0.0.1:"));
+      EXPECT_THAT(text.str(), HasSubstr("disconnected (closed by client): safe state at once"));
+      // Left as a watchdog trip is: a client writes a moving heartbeat again.
+      Client back(g.port());
+      ASSERT_EQ(modbus_write_register(back.ctx(), map.Find("plc_heartbeat")->address, 2), 1);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      EXPECT_FALSE(g.gw().stats().safe_state);
+    }
+  }
+}
+
 TEST(GatewayTest, LoopLatencyFromSampleIdEcho) {
   GatewayOptions o = TestOptions(ClockMode::kRealtime);
   o.heartbeat_timeout_s = 0;
