@@ -29,6 +29,7 @@ add_compile_definitions(HILS_WEB_ROOT="${CMAKE_BINARY_DIR}/web")
 
 include(cmake/HilsTest.cmake)
 
+add_subdirectory(modbus)  # before config: the register vocabulary everything else uses
 add_subdirectory(config)
 add_subdirectory(sim)
 add_subdirectory(gateway)

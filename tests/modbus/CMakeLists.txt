@@ -1,0 +1,1 @@
+hils_add_test(registers_test LIBS hils_modbus)
