@@ -16,6 +16,8 @@
 #include "gateway/gateway.h"
 #include "gateway/register_image.h"
 #include "gateway/regmap_format.h"
+#include "modbus/registers.h"
+#include "modbus/spec.h"
 
 namespace hils::apps {
 namespace {
@@ -62,18 +64,18 @@ int Watch(const std::string& target, const std::string& map_path, int interval_m
   if (map.unit_id) modbus_set_slave(ctx, *map.unit_id);
   // Each gap-free run of a table is read with one request (one snapshot of one plant step).
   struct Run {
-    config::Table table;
+    modbus::Table table;
     int address, length;
   };
   std::vector<Run> runs;
-  for (config::Table t : {config::Table::kCoil, config::Table::kDiscreteInput,
-                          config::Table::kInputRegister, config::Table::kHoldingRegister}) {
+  for (modbus::Table t : {modbus::Table::kCoil, modbus::Table::kDiscreteInput,
+                          modbus::Table::kInputRegister, modbus::Table::kHoldingRegister}) {
     std::vector<const config::RegisterEntry*> v;
     for (const auto& e : map.entries) {
       if (e.table == t) v.push_back(&e);
     }
     std::sort(v.begin(), v.end(), [](auto* a, auto* b) { return a->address < b->address; });
-    const int limit = config::IsBitTable(t) ? 2000 : 125;  // [AP 6.1-6.4] read limits
+    const int limit = modbus::MaxReadQuantity(t);
     for (const auto* e : v) {
       if (!runs.empty() && runs.back().table == t &&
           runs.back().address + runs.back().length == e->address &&
@@ -96,21 +98,21 @@ int Watch(const std::string& target, const std::string& map_path, int interval_m
       const int ti = static_cast<int>(r.table);
       int rc = -1;
       switch (r.table) {
-        case config::Table::kCoil:
+        case modbus::Table::kCoil:
           rc = modbus_read_bits(ctx, r.address, r.length, &bits[ti][r.address]);
           break;
-        case config::Table::kDiscreteInput:
+        case modbus::Table::kDiscreteInput:
           rc = modbus_read_input_bits(ctx, r.address, r.length, &bits[ti][r.address]);
           break;
-        case config::Table::kInputRegister:
+        case modbus::Table::kInputRegister:
           rc = modbus_read_input_registers(ctx, r.address, r.length, &regs[ti][r.address]);
           break;
-        case config::Table::kHoldingRegister:
+        case modbus::Table::kHoldingRegister:
           rc = modbus_read_registers(ctx, r.address, r.length, &regs[ti][r.address]);
           break;
       }
       if (rc < 0) {
-        errors += fmt::format("{} {}..{}: {}\n", config::TableName(r.table), r.address,
+        errors += fmt::format("{} {}..{}: {}\n", modbus::TableName(r.table), r.address,
                               r.address + r.length - 1, modbus_strerror(errno));
         continue;
       }
@@ -125,10 +127,10 @@ int Watch(const std::string& target, const std::string& map_path, int interval_m
       const int ti = static_cast<int>(e.table);
       std::string value = "(not read)";
       if (ok[ti * 65536 + e.address]) {
-        value = config::IsBitTable(e.table)
+        value = modbus::IsBitTable(e.table)
                     ? std::string(bits[ti][e.address] ? "1" : "0")
-                    : fmt::format("{:.6g}",
-                                  config::DecodeEdge(e, {&regs[ti][e.address], size_t(e.Width())}));
+                    : fmt::format("{:.6g}", modbus::DecodeValue(e.Format(), {&regs[ti][e.address],
+                                                                             size_t(e.Width())}));
       }
       screen +=
           fmt::format("{:<24} {:<12} {:>16} {:<6} {}\n", e.name,

@@ -2,4 +2,4 @@
 file(GLOB_RECURSE GATEWAY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(gateway STATIC ${GATEWAY_SOURCES} ${CMAKE_SOURCE_DIR}/cmake/empty.cc)
 target_include_directories(gateway PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(gateway PUBLIC sim hils_config Boost::boost Threads::Threads fmt::fmt spdlog::spdlog)
+target_link_libraries(gateway PUBLIC sim hils_config hils_modbus Boost::boost Threads::Threads fmt::fmt spdlog::spdlog)

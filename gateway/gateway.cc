@@ -496,7 +496,7 @@ size_t Gateway::Impl::HandleFrame(const MbapHeader& h, const uint8_t* frame, uin
   std::string reason;
   size_t n = 0;
   if (image_.map().unit_id && *image_.map().unit_id != h.unit_id) {
-    out[kMbapSize] = static_cast<uint8_t>(pdu[0] | kExceptionFlag);
+    out[kMbapSize] = static_cast<uint8_t>(pdu[0] | modbus::kExceptionFlag);
     out[kMbapSize + 1] = static_cast<uint8_t>(Exception::kGatewayTargetFailed);
     exc = Exception::kGatewayTargetFailed;
     reason = fmt::format("unit id {} (map pins {})", h.unit_id, *image_.map().unit_id);
@@ -505,7 +505,7 @@ size_t Gateway::Impl::HandleFrame(const MbapHeader& h, const uint8_t* frame, uin
     try {
       n = HandlePdu(image_, {pdu, pdu_len}, out + kMbapSize, this, &exc, &reason);
     } catch (const std::exception& e) {
-      out[kMbapSize] = static_cast<uint8_t>(pdu[0] | kExceptionFlag);
+      out[kMbapSize] = static_cast<uint8_t>(pdu[0] | modbus::kExceptionFlag);
       out[kMbapSize + 1] = static_cast<uint8_t>(Exception::kServerDeviceFailure);
       exc = Exception::kServerDeviceFailure;
       reason = fmt::format("internal error: {}", e.what());

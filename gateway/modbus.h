@@ -1,4 +1,5 @@
-// Modbus/TCP protocol constants and MBAP framing.
+// The Modbus/TCP server's protocol pieces: exception codes and MBAP framing. Function codes and
+// quantity limits, which the soft-PLC (client) shares, are in modbus/spec.h.
 //
 // References: "MODBUS Application Protocol Specification V1.1b3" (2012), cited as [AP x.y], and
 // "MODBUS Messaging on TCP/IP Implementation Guide V1.0b" (2006), cited as [IG x.y].
@@ -9,29 +10,9 @@
 #include <optional>
 #include <span>
 
+#include "modbus/spec.h"
+
 namespace hils::gateway {
-
-// Function codes [AP 5.1, 6.x].
-inline constexpr uint8_t kFcReadCoils = 0x01;               // [AP 6.1]
-inline constexpr uint8_t kFcReadDiscreteInputs = 0x02;      // [AP 6.2]
-inline constexpr uint8_t kFcReadHoldingRegisters = 0x03;    // [AP 6.3]
-inline constexpr uint8_t kFcReadInputRegisters = 0x04;      // [AP 6.4]
-inline constexpr uint8_t kFcWriteSingleCoil = 0x05;         // [AP 6.5]
-inline constexpr uint8_t kFcWriteSingleRegister = 0x06;     // [AP 6.6]
-inline constexpr uint8_t kFcWriteMultipleCoils = 0x0F;      // [AP 6.11]
-inline constexpr uint8_t kFcWriteMultipleRegisters = 0x10;  // [AP 6.12]
-inline constexpr uint8_t kFcReadWriteMultiple = 0x17;       // [AP 6.17]
-inline constexpr uint8_t kExceptionFlag = 0x80;             // [AP 7]: FC + 0x80
-
-// Quantity limits.
-inline constexpr int kMaxReadBits = 2000;         // 0x07D0 [AP 6.1, 6.2]
-inline constexpr int kMaxReadRegisters = 125;     // 0x007D [AP 6.3, 6.4]
-inline constexpr int kMaxWriteBits = 1968;        // 0x07B0 [AP 6.11]
-inline constexpr int kMaxWriteRegisters = 123;    // 0x007B [AP 6.12]
-inline constexpr int kMaxRwReadRegisters = 125;   // 0x007D [AP 6.17]
-inline constexpr int kMaxRwWriteRegisters = 121;  // 0x0079 [AP 6.17]
-inline constexpr uint16_t kCoilOn = 0xFF00;       // [AP 6.5]
-inline constexpr uint16_t kCoilOff = 0x0000;      // [AP 6.5]
 
 // Exception codes [AP 7].
 enum class Exception : uint8_t {

@@ -7,12 +7,13 @@
 #include <fmt/format.h>
 
 #include "config/loader/config_node.h"
+#include "modbus/registers.h"
 
 namespace hils::gateway {
 
 using config::Access;
 using config::RegisterEntry;
-using config::Table;
+using modbus::Table;
 
 namespace {
 constexpr int kAddressSpace = 65536;  // 16-bit PDU addresses [AP 4.4]
@@ -53,7 +54,7 @@ RegisterImage::RegisterImage(config::RegisterMap map) : map_(std::move(map)) {
     signal_of_[i] = sim::SignalFromName(e.signal);
     if (signal_of_[i] && e.access == Access::kR) published_.push_back(static_cast<int>(i));
   }
-  scratch_.resize(kMaxWriteBits);
+  scratch_.resize(modbus::kMaxWriteBits);
   for (int t = 0; t < 4; ++t) {
     covered_until_[t].assign(kAddressSpace + 1, 0);
     covered_until_[t][kAddressSpace] = kAddressSpace;
@@ -151,8 +152,8 @@ Exception RegisterImage::WriteHoldingRegisters(int addr, int n, const uint8_t* b
   for (int idx : touched_) {
     const RegisterEntry& e = map_.entries[idx];
     if (e.memory) continue;
-    const double v =
-        config::DecodeEdge(e, std::span<const uint16_t>(&scratch_[e.address - addr], e.Width()));
+    const double v = modbus::DecodeValue(
+        e.Format(), std::span<const uint16_t>(&scratch_[e.address - addr], e.Width()));
     if (!(v >= e.min && v <= e.max)) {
       *reason =
           fmt::format("{} = {}{} is outside [{}, {}]", e.name, v, UnitSuffix(e), e.min, e.max);
@@ -167,9 +168,9 @@ Exception RegisterImage::WriteHoldingRegisters(int addr, int n, const uint8_t* b
 Exception RegisterImage::WriteEdge(int entry, double edge, std::string* reason) {
   touched_.clear();
   const RegisterEntry& e = map_.entries[entry];
-  if (e.memory || (e.table != Table::kCoil && e.table != Table::kHoldingRegister)) {
+  if (e.memory || !modbus::IsWritableTable(e.table)) {
     *reason =
-        fmt::format("{} ({} {}) is not writable", e.name, config::TableName(e.table), e.address);
+        fmt::format("{} ({} {}) is not writable", e.name, modbus::TableName(e.table), e.address);
     return Exception::kIllegalDataAddress;
   }
   if (!std::isfinite(edge)) {
@@ -187,10 +188,10 @@ Exception RegisterImage::WriteEdge(int entry, double edge, std::string* reason) 
   const auto [lo, hi] = config::EdgeRange(e);
   if (edge < lo || edge > hi) {
     *reason = fmt::format("{} = {}{} is outside what {} can hold [{}, {}]", e.name, edge,
-                          UnitSuffix(e), config::TypeName(e.type), lo, hi);
+                          UnitSuffix(e), modbus::TypeName(e.type), lo, hi);
     return Exception::kIllegalDataValue;
   }
-  if (e.type != config::DataType::kReal && e.type != config::DataType::kLreal) {
+  if (e.type != modbus::DataType::kReal && e.type != modbus::DataType::kLreal) {
     const double raw = (edge - e.offset) / e.scale;
     if (std::abs(raw - std::round(raw)) > 1e-9 * std::max(1.0, std::abs(raw))) {
       *reason = fmt::format("{} = {}{} is not a whole number of steps of {}", e.name, edge,
@@ -200,7 +201,7 @@ Exception RegisterImage::WriteEdge(int entry, double edge, std::string* reason) 
   }
   std::array<uint16_t, 4> words{};  // widest value: LREAL
   const int n = std::min(e.Width(), static_cast<int>(words.size()));
-  config::EncodeEdge(e, edge, std::span<uint16_t>(words.data(), n));
+  modbus::EncodeValue(e.Format(), edge, std::span<uint16_t>(words.data(), n));
   std::array<uint8_t, 8> be{};
   for (int i = 0; i < n; ++i) PutBe16(words[i], &be[2 * i]);
   return WriteHoldingRegisters(e.address, n, be.data(), reason);
@@ -236,7 +237,7 @@ int RegisterImage::WritableEntry(sim::Signal s) const {
 namespace {
 
 size_t ExceptionPdu(uint8_t fc, Exception code, uint8_t* resp, Exception* out) {
-  resp[0] = static_cast<uint8_t>(fc | kExceptionFlag);
+  resp[0] = static_cast<uint8_t>(fc | modbus::kExceptionFlag);
   resp[1] = static_cast<uint8_t>(code);
   *out = code;
   return 2;
@@ -261,27 +262,27 @@ size_t HandlePdu(RegisterImage& image, std::span<const uint8_t> req, uint8_t* re
     if (listener) listener->OnWrite(image.touched());
   };
   switch (fc) {
-    case kFcReadCoils:
-    case kFcReadDiscreteInputs:
-    case kFcReadHoldingRegisters:
-    case kFcReadInputRegisters: {
-      const bool bits = fc == kFcReadCoils || fc == kFcReadDiscreteInputs;
+    case modbus::kFcReadCoils:
+    case modbus::kFcReadDiscreteInputs:
+    case modbus::kFcReadHoldingRegisters:
+    case modbus::kFcReadInputRegisters: {
+      const bool bits = fc == modbus::kFcReadCoils || fc == modbus::kFcReadDiscreteInputs;
       if (len != 5) return fail(Exception::kIllegalDataValue, fmt::format("PDU of {} bytes", len));
       const int addr = Be16(&req[1]), n = Be16(&req[3]);
-      const int max_n = bits ? kMaxReadBits : kMaxReadRegisters;
+      const int max_n = bits ? modbus::kMaxReadBits : modbus::kMaxReadRegisters;
       if (n < 1 || n > max_n) {
         return fail(Exception::kIllegalDataValue,
                     fmt::format("quantity {} outside 1..{}", n, max_n));
       }
-      const Table t = fc == kFcReadCoils              ? Table::kCoil
-                      : fc == kFcReadDiscreteInputs   ? Table::kDiscreteInput
-                      : fc == kFcReadHoldingRegisters ? Table::kHoldingRegister
-                                                      : Table::kInputRegister;
+      const Table t = fc == modbus::kFcReadCoils              ? Table::kCoil
+                      : fc == modbus::kFcReadDiscreteInputs   ? Table::kDiscreteInput
+                      : fc == modbus::kFcReadHoldingRegisters ? Table::kHoldingRegister
+                                                              : Table::kInputRegister;
       const Exception e =
           bits ? image.ReadBits(t, addr, n, resp + 2) : image.ReadRegisters(t, addr, n, resp + 2);
       if (e != Exception::kNone) {
         *reason =
-            fmt::format("{} {}..{} is not fully mapped", config::TableName(t), addr, addr + n - 1);
+            fmt::format("{} {}..{} is not fully mapped", modbus::TableName(t), addr, addr + n - 1);
         return fail_if(e);
       }
       const int bytes = bits ? (n + 7) / 8 : 2 * n;
@@ -289,20 +290,20 @@ size_t HandlePdu(RegisterImage& image, std::span<const uint8_t> req, uint8_t* re
       resp[1] = static_cast<uint8_t>(bytes);
       return 2 + bytes;
     }
-    case kFcWriteSingleCoil: {
+    case modbus::kFcWriteSingleCoil: {
       if (len != 5) return fail(Exception::kIllegalDataValue, fmt::format("PDU of {} bytes", len));
       const int addr = Be16(&req[1]);
       const uint16_t v = Be16(&req[3]);
-      if (v != kCoilOn && v != kCoilOff) {
+      if (v != modbus::kCoilOn && v != modbus::kCoilOff) {
         return fail(Exception::kIllegalDataValue, fmt::format("coil value 0x{:04X}", v));
       }
-      const uint8_t bit = v == kCoilOn ? 1 : 0;
+      const uint8_t bit = v == modbus::kCoilOn ? 1 : 0;
       if (size_t r = fail_if(image.WriteCoils(addr, 1, &bit, reason))) return r;
       notify();
       std::memcpy(resp, req.data(), 5);  // [AP 6.5]: the response echoes the request
       return 5;
     }
-    case kFcWriteSingleRegister: {
+    case modbus::kFcWriteSingleRegister: {
       if (len != 5) return fail(Exception::kIllegalDataValue, fmt::format("PDU of {} bytes", len));
       const int addr = Be16(&req[1]);
       if (size_t r = fail_if(image.WriteHoldingRegisters(addr, 1, &req[3], reason))) return r;
@@ -310,12 +311,12 @@ size_t HandlePdu(RegisterImage& image, std::span<const uint8_t> req, uint8_t* re
       std::memcpy(resp, req.data(), 5);  // [AP 6.6]
       return 5;
     }
-    case kFcWriteMultipleCoils:
-    case kFcWriteMultipleRegisters: {
-      const bool bits = fc == kFcWriteMultipleCoils;
+    case modbus::kFcWriteMultipleCoils:
+    case modbus::kFcWriteMultipleRegisters: {
+      const bool bits = fc == modbus::kFcWriteMultipleCoils;
       if (len < 6) return fail(Exception::kIllegalDataValue, fmt::format("PDU of {} bytes", len));
       const int addr = Be16(&req[1]), n = Be16(&req[3]), byte_count = req[5];
-      const int max_n = bits ? kMaxWriteBits : kMaxWriteRegisters;
+      const int max_n = bits ? modbus::kMaxWriteBits : modbus::kMaxWriteRegisters;
       const int want_bytes = bits ? (n + 7) / 8 : 2 * n;
       if (n < 1 || n > max_n) {
         return fail(Exception::kIllegalDataValue,
@@ -333,17 +334,17 @@ size_t HandlePdu(RegisterImage& image, std::span<const uint8_t> req, uint8_t* re
       std::memcpy(resp, req.data(), 5);  // [AP 6.11, 6.12]: FC, address, quantity
       return 5;
     }
-    case kFcReadWriteMultiple: {
+    case modbus::kFcReadWriteMultiple: {
       if (len < 10) return fail(Exception::kIllegalDataValue, fmt::format("PDU of {} bytes", len));
       const int raddr = Be16(&req[1]), rn = Be16(&req[3]);
       const int waddr = Be16(&req[5]), wn = Be16(&req[7]), byte_count = req[9];
-      if (rn < 1 || rn > kMaxRwReadRegisters) {
+      if (rn < 1 || rn > modbus::kMaxRwReadRegisters) {
         return fail(Exception::kIllegalDataValue,
-                    fmt::format("read quantity {} outside 1..{}", rn, kMaxRwReadRegisters));
+                    fmt::format("read quantity {} outside 1..{}", rn, modbus::kMaxRwReadRegisters));
       }
-      if (wn < 1 || wn > kMaxRwWriteRegisters) {
-        return fail(Exception::kIllegalDataValue,
-                    fmt::format("write quantity {} outside 1..{}", wn, kMaxRwWriteRegisters));
+      if (wn < 1 || wn > modbus::kMaxRwWriteRegisters) {
+        return fail(Exception::kIllegalDataValue, fmt::format("write quantity {} outside 1..{}", wn,
+                                                              modbus::kMaxRwWriteRegisters));
       }
       if (byte_count != 2 * wn || len != 10 + static_cast<size_t>(byte_count)) {
         return fail(Exception::kIllegalDataValue,

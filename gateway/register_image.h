@@ -25,11 +25,11 @@ class RegisterImage {
   const config::RegisterMap& map() const { return map_; }
 
   /// True when every address of [addr, addr + n) belongs to some entry.
-  bool Covered(config::Table t, int addr, int n) const;
+  bool Covered(modbus::Table t, int addr, int n) const;
   /// Packs `n` bits from `addr` (LSB first, [AP 6.1]) into `out`; 02 if any address is a gap.
-  Exception ReadBits(config::Table t, int addr, int n, uint8_t* out) const;
+  Exception ReadBits(modbus::Table t, int addr, int n, uint8_t* out) const;
   /// Copies `n` registers from `addr` big-endian into `out`; 02 if any address is a gap.
-  Exception ReadRegisters(config::Table t, int addr, int n, uint8_t* out) const;
+  Exception ReadRegisters(modbus::Table t, int addr, int n, uint8_t* out) const;
 
   /// Writes `n` coils from packed bits. 02: gap, read-only entry; 03: value outside min/max.
   /// Nothing is applied unless every value passes. `reason` explains a refusal.
@@ -60,8 +60,8 @@ class RegisterImage {
   std::optional<sim::Signal> SignalOf(int entry) const { return signal_of_[entry]; }
 
  private:
-  static int Index(config::Table t) { return static_cast<int>(t); }
-  bool IsBits(config::Table t) const { return config::IsBitTable(t); }
+  static int Index(modbus::Table t) { return static_cast<int>(t); }
+  bool IsBits(modbus::Table t) const { return modbus::IsBitTable(t); }
 
   config::RegisterMap map_;
   // bits_[0] coils, bits_[1] discrete inputs; regs_[0] input, regs_[1] holding.

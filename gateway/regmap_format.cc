@@ -10,14 +10,16 @@
 #include <fmt/ranges.h>
 
 #include "gateway/modbus.h"
+#include "modbus/registers.h"
+#include "modbus/spec.h"
 
 namespace hils::gateway {
 
 using config::Access;
-using config::DataType;
 using config::RegisterEntry;
 using config::RegisterMap;
-using config::Table;
+using modbus::DataType;
+using modbus::Table;
 
 namespace {
 
@@ -45,7 +47,7 @@ std::string TypeText(const RegisterEntry& e) {
                    "{}[{}]",
                    e.table == Table::kCoil || e.table == Table::kDiscreteInput ? "BOOL" : "WORD",
                    e.count)
-             : std::string(config::TypeName(e.type));
+             : std::string(modbus::TypeName(e.type));
 }
 
 std::string AddressRange(const RegisterEntry& e) {
@@ -59,8 +61,8 @@ std::string SiemensText(const RegisterEntry& e) {
 }
 
 std::string OrderText(const RegisterEntry& e) {
-  if (e.memory || config::TypeWidth(e.type) == 1) return "-";
-  return std::string(config::WordOrderName(e.word_order));
+  if (e.memory || modbus::TypeWidth(e.type) == 1) return "-";
+  return std::string(modbus::WordOrderName(e.word_order));
 }
 
 std::string ScaleText(const RegisterEntry& e) {
@@ -95,7 +97,7 @@ std::string FormatTable(const RegisterMap& map) {
                                          "range", "signal", "description"};
   std::vector<std::vector<std::string>> rows;
   for (const RegisterEntry* e : Sorted(map)) {
-    rows.push_back({e->name, std::string(config::TableName(e->table)), AddressRange(*e),
+    rows.push_back({e->name, std::string(modbus::TableName(e->table)), AddressRange(*e),
                     config::ModiconAddress(e->table, e->address), SiemensText(*e), TypeText(*e),
                     OrderText(*e), e->unit, ScaleText(*e), e->access == Access::kRW ? "RW" : "R",
                     RangeText(*e), e->memory ? "(memory)" : e->signal, e->description});
@@ -126,7 +128,7 @@ std::string ExportCsv(const RegisterMap& map) {
   for (const RegisterEntry* e : Sorted(map)) {
     out += fmt::format(
         "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", CsvField(e->name),
-        e->memory ? "memory" : "value", config::TableName(e->table), e->address, e->Width(),
+        e->memory ? "memory" : "value", modbus::TableName(e->table), e->address, e->Width(),
         config::ModiconAddress(e->table, e->address), SiemensText(*e), TypeText(*e), OrderText(*e),
         e->memory ? "" : fmt::format("{}", e->scale), e->memory ? "" : fmt::format("{}", e->offset),
         CsvField(e->unit), e->access == Access::kRW ? "RW" : "R",
@@ -156,7 +158,7 @@ std::string ExportMarkdown(const RegisterMap& map, const std::string& source) {
       if (e->table == t) v.push_back(e);
     }
     if (v.empty()) continue;
-    out += fmt::format("\n## {}\n\n", config::TableName(t));
+    out += fmt::format("\n## {}\n\n", modbus::TableName(t));
     out +=
         "| name | addr | ref | MB_DATA_ADDR | type | order | unit | access | range | signal | "
         "description |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -183,7 +185,7 @@ std::string ExportJson(const RegisterMap& map) {
       out += fmt::format(
           "\"name\": {}, \"kind\": \"memory\", \"table\": \"{}\", \"address\": {}, \"count\": {}, "
           "\"access\": \"{}\", \"description\": {}}}",
-          JsonString(e.name), config::TableName(e.table), e.address, e.count,
+          JsonString(e.name), modbus::TableName(e.table), e.address, e.count,
           e.access == Access::kRW ? "RW" : "R", JsonString(e.description));
       continue;
     }
@@ -191,8 +193,8 @@ std::string ExportJson(const RegisterMap& map) {
         "\"name\": {}, \"table\": \"{}\", \"address\": {}, \"type\": \"{}\", \"word_order\": "
         "\"{}\", \"scale\": {}, \"offset\": {}, \"unit\": {}, \"access\": \"{}\", \"min\": {}, "
         "\"max\": {}, \"description\": {}, \"signal\": {}}}",
-        JsonString(e.name), config::TableName(e.table), e.address, config::TypeName(e.type),
-        config::WordOrderName(e.word_order), e.scale, e.offset, JsonString(e.unit),
+        JsonString(e.name), modbus::TableName(e.table), e.address, modbus::TypeName(e.type),
+        modbus::WordOrderName(e.word_order), e.scale, e.offset, JsonString(e.unit),
         e.access == Access::kRW ? "RW" : "R", e.min, e.max, JsonString(e.description),
         JsonString(e.signal));
   }
@@ -223,7 +225,6 @@ std::vector<Request> PlanRequests(const RegisterMap& map) {
       if (e.table == t) v.push_back(&e);
     }
     std::sort(v.begin(), v.end(), [](auto* a, auto* b) { return a->address < b->address; });
-    const bool bits = config::IsBitTable(t);
     // Class of an entry: 0 read (R values, R memory), 1 write (RW values), 2 PLC scratch.
     auto cls = [](const RegisterEntry* e) {
       if (e->memory) return e->access == Access::kRW ? 2 : 0;
@@ -233,8 +234,7 @@ std::vector<Request> PlanRequests(const RegisterMap& map) {
     while (i < v.size()) {
       const int c = cls(v[i]);
       Request r{t, c == 1, v[i]->address, 0, {}, ""};
-      const int limit = bits ? (r.write ? kMaxWriteBits : kMaxReadBits)
-                             : (r.write ? kMaxWriteRegisters : kMaxReadRegisters);
+      const int limit = r.write ? modbus::MaxWriteQuantity(t) : modbus::MaxReadQuantity(t);
       while (i < v.size() && v[i]->address == r.address + r.length && cls(v[i]) == c &&
              (r.entries.empty() || r.length + v[i]->Width() <= limit)) {
         r.entries.push_back(v[i]);
@@ -265,10 +265,10 @@ std::vector<Request> PlanRequests(const RegisterMap& map) {
 std::string SclType(const RegisterEntry& e) {
   if (e.memory) {
     return fmt::format("Array[0..{}] of {}", e.count - 1,
-                       config::IsBitTable(e.table) ? "Bool" : "Word");
+                       modbus::IsBitTable(e.table) ? "Bool" : "Word");
   }
-  const int w = config::TypeWidth(e.type);
-  if (w > 1 && e.word_order != config::WordOrder::kABCD) {
+  const int w = modbus::TypeWidth(e.type);
+  if (w > 1 && e.word_order != modbus::WordOrder::kABCD) {
     return fmt::format("Array[0..{}] of Word", w - 1);
   }
   switch (e.type) {
@@ -312,9 +312,9 @@ std::string ExportTia(const RegisterMap& map, const std::string& source) {
     const auto addr = config::SiemensDataAddress(r.table, r.address);
     out +=
         fmt::format("      {} : Struct   // {} {}..{} ({}), MB_DATA_ADDR {}, {} {}\n", r.member,
-                    config::TableName(r.table), r.address, r.address + r.length - 1,
+                    modbus::TableName(r.table), r.address, r.address + r.length - 1,
                     r.write ? "PLC writes" : "PLC reads", addr ? fmt::format("{}", *addr) : "n/a",
-                    r.length, config::IsBitTable(r.table) ? "bits" : "registers");
+                    r.length, modbus::IsBitTable(r.table) ? "bits" : "registers");
     for (const RegisterEntry* e : r.entries) {
       std::vector<std::string> notes;
       if (e->memory) notes.push_back("reserved");
@@ -370,7 +370,7 @@ std::string ExportTia(const RegisterMap& map, const std::string& source) {
         "         #client(REQ := #enable, DISCONNECT := FALSE, MB_MODE := {}, MB_DATA_ADDR := {},\n"
         "                 MB_DATA_LEN := {}, MB_DATA_PTR := \"HILS_Map\".{}, CONNECT := "
         "#connect);\n",
-        step, r.write ? "write" : "read", config::TableName(r.table), r.address,
+        step, r.write ? "write" : "read", modbus::TableName(r.table), r.address,
         r.address + r.length - 1, r.write ? 1 : 0, *addr, r.length, r.member);
     ++step;
   }

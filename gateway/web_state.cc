@@ -7,12 +7,13 @@
 #include <fmt/format.h>
 
 #include "config/loader/json.h"
+#include "modbus/registers.h"
 
 namespace hils::gateway {
 
-using config::DataType;
 using config::JsonQuote;
 using config::RegisterEntry;
+using modbus::DataType;
 
 std::string JsonNumber(double v) {
   if (!std::isfinite(v)) return "null";
@@ -130,7 +131,7 @@ std::vector<int> OperatorControls(const config::RegisterMap& map) {
         e.signal == "target_depth" || e.signal == "lowering_speed" || e.signal == "ahc_mode";
     const bool plc_output = e.signal == "valve_cmd" || e.signal == "plc_heartbeat" ||
                             e.signal == "sample_id_echo" || e.signal == "step_request";
-    if (setpoint || (e.table == config::Table::kCoil && !plc_output)) {
+    if (setpoint || (e.table == modbus::Table::kCoil && !plc_output)) {
       out.push_back(static_cast<int>(i));
     }
   }
@@ -173,7 +174,7 @@ std::string BuildInfoJson(const WebInfo& info) {
     s += fmt::format(
         R"({{"name":{},"table":{},"address":{},"type":{},"unit":{},"access":{},"min":{},)"
         R"("max":{},"signal":{},"description":{}}})",
-        Q(e.name), Q(config::TableName(e.table)), e.address, Q(config::TypeName(e.type)), Q(e.unit),
+        Q(e.name), Q(modbus::TableName(e.table)), e.address, Q(modbus::TypeName(e.type)), Q(e.unit),
         e.access == config::Access::kRW ? R"("RW")" : R"("R")", JsonNumber(e.min),
         JsonNumber(e.max), Q(e.signal), Q(e.description));
   }
@@ -182,7 +183,7 @@ std::string BuildInfoJson(const WebInfo& info) {
     const RegisterEntry& e = info.map->entries[info.controls[i]];
     if (i) s += ',';
     s += fmt::format(R"({{"name":{},"unit":{},"min":{},"max":{},"type":{}}})", Q(e.name), Q(e.unit),
-                     JsonNumber(e.min), JsonNumber(e.max), Q(config::TypeName(e.type)));
+                     JsonNumber(e.min), JsonNumber(e.max), Q(modbus::TypeName(e.type)));
   }
   return s + "]}";
 }
@@ -190,7 +191,7 @@ std::string BuildInfoJson(const WebInfo& info) {
 std::string ValueText(const RegisterEntry& e, double v) {
   if (std::isnan(v)) return "NaN";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  if (config::IsBitTable(e.table)) return v != 0.0 ? "1" : "0";
+  if (modbus::IsBitTable(e.table)) return v != 0.0 ? "1" : "0";
   if (IsInteger(e.type) && e.scale == 1.0 && e.offset == 0.0) return fmt::format("{:.0f}", v);
   return fmt::format("{:.3f}", v);
 }
@@ -228,7 +229,7 @@ std::string BuildStateHead(long seq, long steps, const sim::SignalFrame& frame,
     first = false;
     std::array<uint16_t, 4> words{};  // widest value: LREAL
     const int n = std::min(e.Width(), static_cast<int>(words.size()));
-    if (config::IsBitTable(e.table)) {
+    if (modbus::IsBitTable(e.table)) {
       uint8_t packed = 0;
       image.ReadBits(e.table, e.address, 1, &packed);
       words[0] = packed & 1;
@@ -237,9 +238,10 @@ std::string BuildStateHead(long seq, long steps, const sim::SignalFrame& frame,
       image.ReadRegisters(e.table, e.address, n, be.data());
       for (int i = 0; i < n; ++i) words[i] = Be16(&be[2 * i]);
     }
-    const double value = config::IsBitTable(e.table)
-                             ? words[0]
-                             : config::DecodeEdge(e, std::span<const uint16_t>(words.data(), n));
+    const double value =
+        modbus::IsBitTable(e.table)
+            ? words[0]
+            : modbus::DecodeValue(e.Format(), std::span<const uint16_t>(words.data(), n));
     s += fmt::format(R"({{"name":{},"words":[)", Q(e.name));
     for (int i = 0; i < n; ++i) {
       if (i) s += ',';

@@ -1,9 +1,7 @@
 #include "config/loader/register_map.h"
 
 #include <algorithm>
-#include <bit>
-#include <cmath>
-#include <cstring>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -14,6 +12,10 @@
 
 namespace hils::config {
 namespace {
+
+using modbus::DataType;
+using modbus::Table;
+using modbus::WordOrder;
 
 struct UnitInfo {
   std::string_view unit;
@@ -67,31 +69,6 @@ WordOrder ParseOrder(const std::string& s) {
   return WordOrder::kABCD;
 }
 
-uint16_t Swap16(uint16_t v) { return static_cast<uint16_t>((v >> 8) | (v << 8)); }
-bool SwapsBytes(WordOrder o) { return o == WordOrder::kBADC || o == WordOrder::kDCBA; }
-bool SwapsWords(WordOrder o) { return o == WordOrder::kCDAB || o == WordOrder::kDCBA; }
-
-// Raw (unscaled) range of an integer type; REAL/LREAL use +-FLT_MAX/DBL_MAX.
-std::pair<double, double> RawRange(DataType t) {
-  switch (t) {
-    case DataType::kBool:
-      return {0, 1};
-    case DataType::kInt:
-      return {-32768, 32767};
-    case DataType::kUint:
-      return {0, 65535};
-    case DataType::kDint:
-      return {-2147483648.0, 2147483647.0};
-    case DataType::kUdint:
-      return {0, 4294967295.0};
-    case DataType::kReal:
-      return {-std::numeric_limits<float>::max(), std::numeric_limits<float>::max()};
-    case DataType::kLreal:
-      return {-std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
-  }
-  return {0, 0};
-}
-
 RegisterEntry ParseEntry(const Node& n) {
   RegisterEntry e;
   e.line = n.line();
@@ -101,8 +78,8 @@ RegisterEntry ParseEntry(const Node& n) {
   e.table = ParseTable(
       n.Choice("table", {"coil", "discrete_input", "input_register", "holding_register"}));
   e.address = static_cast<int>(n.Integer("address", 0, 65535));
-  const bool bits = IsBitTable(e.table);
-  const bool writable_table = e.table == Table::kCoil || e.table == Table::kHoldingRegister;
+  const bool bits = modbus::IsBitTable(e.table);
+  const bool writable_table = modbus::IsWritableTable(e.table);
   if (e.memory) {
     e.count = static_cast<int>(n.Integer("count", 1, 65536));
     e.type = bits ? DataType::kBool : DataType::kUint;
@@ -146,72 +123,6 @@ RegisterMap ParseRoot(const Node& root) {
 
 }  // namespace
 
-std::string_view TableName(Table t) {
-  switch (t) {
-    case Table::kCoil:
-      return "coil";
-    case Table::kDiscreteInput:
-      return "discrete_input";
-    case Table::kInputRegister:
-      return "input_register";
-    case Table::kHoldingRegister:
-      return "holding_register";
-  }
-  return "?";
-}
-
-std::string_view TypeName(DataType t) {
-  switch (t) {
-    case DataType::kBool:
-      return "BOOL";
-    case DataType::kInt:
-      return "INT";
-    case DataType::kUint:
-      return "UINT";
-    case DataType::kDint:
-      return "DINT";
-    case DataType::kUdint:
-      return "UDINT";
-    case DataType::kReal:
-      return "REAL";
-    case DataType::kLreal:
-      return "LREAL";
-  }
-  return "?";
-}
-
-std::string_view WordOrderName(WordOrder w) {
-  switch (w) {
-    case WordOrder::kABCD:
-      return "ABCD";
-    case WordOrder::kCDAB:
-      return "CDAB";
-    case WordOrder::kBADC:
-      return "BADC";
-    case WordOrder::kDCBA:
-      return "DCBA";
-  }
-  return "?";
-}
-
-bool IsBitTable(Table t) { return t == Table::kCoil || t == Table::kDiscreteInput; }
-
-int TypeWidth(DataType t) {
-  switch (t) {
-    case DataType::kBool:
-    case DataType::kInt:
-    case DataType::kUint:
-      return 1;
-    case DataType::kDint:
-    case DataType::kUdint:
-    case DataType::kReal:
-      return 2;
-    case DataType::kLreal:
-      return 4;
-  }
-  return 1;
-}
-
 const RegisterEntry* RegisterMap::Find(std::string_view name) const {
   for (const auto& e : entries) {
     if (e.name == name) return &e;
@@ -245,26 +156,26 @@ std::vector<std::string> Validate(const RegisterMap& map, const std::vector<Know
     }
     if (e.End() > 65536)
       err(e, fmt::format("extends past address 65535 (ends at {})", e.End() - 1));
-    const bool bits = IsBitTable(e.table);
-    const bool writable_table = e.table == Table::kCoil || e.table == Table::kHoldingRegister;
+    const bool bits = modbus::IsBitTable(e.table);
+    const bool writable_table = modbus::IsWritableTable(e.table);
     if (e.access == Access::kRW && !writable_table) {
       err(e, fmt::format("access RW is impossible in table {} (read-only for clients)",
-                         TableName(e.table)));
+                         modbus::TableName(e.table)));
     }
     if (e.memory) continue;
     if (bits && e.type != DataType::kBool) {
-      err(e, fmt::format("type {} cannot live in bit table {} (only BOOL)", TypeName(e.type),
-                         TableName(e.table)));
+      err(e, fmt::format("type {} cannot live in bit table {} (only BOOL)",
+                         modbus::TypeName(e.type), modbus::TableName(e.table)));
     }
     if (!bits && e.type == DataType::kBool) {
       err(e, fmt::format("type BOOL needs a bit table (coil or discrete_input), not {}",
-                         TableName(e.table)));
+                         modbus::TableName(e.table)));
     }
     if (e.min > e.max) err(e, fmt::format("min {} is greater than max {}", e.min, e.max));
     const auto range = EdgeRange(e);
     if (e.min < range.first || e.max > range.second) {
       err(e, fmt::format("range [{}, {}] exceeds what {} with scale {} offset {} can hold [{}, {}]",
-                         e.min, e.max, TypeName(e.type), e.scale, e.offset, range.first,
+                         e.min, e.max, modbus::TypeName(e.type), e.scale, e.offset, range.first,
                          range.second));
     }
     if (!known.empty()) {
@@ -293,7 +204,7 @@ std::vector<std::string> Validate(const RegisterMap& map, const std::vector<Know
     std::sort(v.begin(), v.end(), [](auto* a, auto* b) { return a->address < b->address; });
     for (size_t i = 1; i < v.size(); ++i) {
       if (v[i]->address < v[i - 1]->End()) {
-        err(*v[i], fmt::format("{} {}..{} overlaps {} ({}..{}, line {})", TableName(t),
+        err(*v[i], fmt::format("{} {}..{} overlaps {} ({}..{}, line {})", modbus::TableName(t),
                                v[i]->address, v[i]->End() - 1, v[i - 1]->name, v[i - 1]->address,
                                v[i - 1]->End() - 1, v[i - 1]->line));
       }
@@ -338,7 +249,7 @@ double EdgeToSi(const RegisterEntry& e, double edge) {
 }
 
 std::pair<double, double> EdgeRange(const RegisterEntry& e) {
-  auto [lo, hi] = RawRange(e.type);
+  auto [lo, hi] = modbus::RawRange(e.type);
   if (e.type == DataType::kReal || e.type == DataType::kLreal || e.type == DataType::kBool) {
     return {lo, hi};
   }
@@ -347,110 +258,12 @@ std::pair<double, double> EdgeRange(const RegisterEntry& e) {
   return {a, b};
 }
 
-uint16_t EncodeU16(uint16_t v, WordOrder order) { return SwapsBytes(order) ? Swap16(v) : v; }
-uint16_t DecodeU16(uint16_t w, WordOrder order) { return SwapsBytes(order) ? Swap16(w) : w; }
-
-void EncodeU32(uint32_t v, WordOrder order, std::span<uint16_t> out) {
-  uint16_t hi = static_cast<uint16_t>(v >> 16), lo = static_cast<uint16_t>(v & 0xFFFF);
-  if (SwapsBytes(order)) {
-    hi = Swap16(hi);
-    lo = Swap16(lo);
-  }
-  out[0] = SwapsWords(order) ? lo : hi;
-  out[1] = SwapsWords(order) ? hi : lo;
-}
-
-uint32_t DecodeU32(std::span<const uint16_t> w, WordOrder order) {
-  uint16_t hi = SwapsWords(order) ? w[1] : w[0];
-  uint16_t lo = SwapsWords(order) ? w[0] : w[1];
-  if (SwapsBytes(order)) {
-    hi = Swap16(hi);
-    lo = Swap16(lo);
-  }
-  return (static_cast<uint32_t>(hi) << 16) | lo;
-}
-
-void EncodeU64(uint64_t v, WordOrder order, std::span<uint16_t> out) {
-  for (int i = 0; i < 4; ++i) {
-    uint16_t word = static_cast<uint16_t>(v >> (16 * (3 - i)));  // i = 0: most significant
-    if (SwapsBytes(order)) word = Swap16(word);
-    out[SwapsWords(order) ? 3 - i : i] = word;
-  }
-}
-
-uint64_t DecodeU64(std::span<const uint16_t> w, WordOrder order) {
-  uint64_t v = 0;
-  for (int i = 0; i < 4; ++i) {
-    uint16_t word = w[SwapsWords(order) ? 3 - i : i];
-    if (SwapsBytes(order)) word = Swap16(word);
-    v = (v << 16) | word;
-  }
-  return v;
-}
-
-void EncodeEdge(const RegisterEntry& e, double edge, std::span<uint16_t> out) {
-  const double raw = (edge - e.offset) / e.scale;
-  auto saturate = [&](double lo, double hi) {
-    if (std::isnan(raw)) return 0.0;
-    return std::clamp(std::nearbyint(raw), lo, hi);
-  };
-  switch (e.type) {
-    case DataType::kBool:
-    case DataType::kUint:
-      out[0] = EncodeU16(static_cast<uint16_t>(saturate(0, 65535)), e.word_order);
-      break;
-    case DataType::kInt:
-      out[0] = EncodeU16(static_cast<uint16_t>(static_cast<int16_t>(saturate(-32768, 32767))),
-                         e.word_order);
-      break;
-    case DataType::kDint:
-      EncodeU32(static_cast<uint32_t>(static_cast<int32_t>(saturate(-2147483648.0, 2147483647.0))),
-                e.word_order, out);
-      break;
-    case DataType::kUdint:
-      EncodeU32(static_cast<uint32_t>(saturate(0, 4294967295.0)), e.word_order, out);
-      break;
-    case DataType::kReal:
-      EncodeU32(std::bit_cast<uint32_t>(static_cast<float>(raw)), e.word_order, out);
-      break;
-    case DataType::kLreal:
-      EncodeU64(std::bit_cast<uint64_t>(raw), e.word_order, out);
-      break;
-  }
-}
-
-double DecodeEdge(const RegisterEntry& e, std::span<const uint16_t> w) {
-  double raw = 0.0;
-  switch (e.type) {
-    case DataType::kBool:
-    case DataType::kUint:
-      raw = DecodeU16(w[0], e.word_order);
-      break;
-    case DataType::kInt:
-      raw = static_cast<int16_t>(DecodeU16(w[0], e.word_order));
-      break;
-    case DataType::kDint:
-      raw = static_cast<int32_t>(DecodeU32(w, e.word_order));
-      break;
-    case DataType::kUdint:
-      raw = DecodeU32(w, e.word_order);
-      break;
-    case DataType::kReal:
-      raw = std::bit_cast<float>(DecodeU32(w, e.word_order));
-      break;
-    case DataType::kLreal:
-      raw = std::bit_cast<double>(DecodeU64(w, e.word_order));
-      break;
-  }
-  return raw * e.scale + e.offset;
-}
-
 void EncodeSi(const RegisterEntry& e, double si, std::span<uint16_t> out) {
-  EncodeEdge(e, SiToEdge(e, si), out);
+  modbus::EncodeValue(e.Format(), SiToEdge(e, si), out);
 }
 
 double DecodeSi(const RegisterEntry& e, std::span<const uint16_t> words) {
-  return EdgeToSi(e, DecodeEdge(e, words));
+  return EdgeToSi(e, modbus::DecodeValue(e.Format(), words));
 }
 
 std::string ModiconAddress(Table t, int address) {

@@ -2,47 +2,47 @@
 
 namespace hils::plc {
 namespace {
-RegTable ToTable(config::Table t) {
+RegTable ToTable(modbus::Table t) {
   switch (t) {
-    case config::Table::kCoil:
+    case modbus::Table::kCoil:
       return RegTable::kCoil;
-    case config::Table::kDiscreteInput:
+    case modbus::Table::kDiscreteInput:
       return RegTable::kDiscreteInput;
-    case config::Table::kInputRegister:
+    case modbus::Table::kInputRegister:
       return RegTable::kInputRegister;
-    case config::Table::kHoldingRegister:
+    case modbus::Table::kHoldingRegister:
       return RegTable::kHoldingRegister;
   }
   return RegTable::kHoldingRegister;
 }
-RegType ToType(config::DataType t) {
+RegType ToType(modbus::DataType t) {
   switch (t) {
-    case config::DataType::kBool:
+    case modbus::DataType::kBool:
       return RegType::kBool;
-    case config::DataType::kInt:
+    case modbus::DataType::kInt:
       return RegType::kInt;
-    case config::DataType::kUint:
+    case modbus::DataType::kUint:
       return RegType::kUint;
-    case config::DataType::kDint:
+    case modbus::DataType::kDint:
       return RegType::kDint;
-    case config::DataType::kUdint:
+    case modbus::DataType::kUdint:
       return RegType::kUdint;
-    case config::DataType::kReal:
+    case modbus::DataType::kReal:
       return RegType::kReal;
-    case config::DataType::kLreal:
+    case modbus::DataType::kLreal:
       return RegType::kLreal;
   }
   return RegType::kUint;
 }
-WordOrder ToOrder(config::WordOrder w) {
+WordOrder ToOrder(modbus::WordOrder w) {
   switch (w) {
-    case config::WordOrder::kABCD:
+    case modbus::WordOrder::kABCD:
       return WordOrder::kAbcd;
-    case config::WordOrder::kCDAB:
+    case modbus::WordOrder::kCDAB:
       return WordOrder::kCdab;
-    case config::WordOrder::kBADC:
+    case modbus::WordOrder::kBADC:
       return WordOrder::kBadc;
-    case config::WordOrder::kDCBA:
+    case modbus::WordOrder::kDCBA:
       return WordOrder::kDcba;
   }
   return WordOrder::kAbcd;

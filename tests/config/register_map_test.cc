@@ -12,6 +12,8 @@
 namespace hils::config {
 namespace {
 
+using modbus::DataType;
+using modbus::Table;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
@@ -33,43 +35,7 @@ std::string ParseErrorOf(const std::string& yaml) {
   return "";
 }
 
-// Reference encodings come from the IEEE-754 bit patterns, written out by hand:
-// 1.5f = 0x3FC00000; -2.25 (double) = 0xC002000000000000.
-TEST(RegisterMapTest, WordOrdersOfA32BitValue) {
-  uint16_t w[2];
-  EncodeU32(0x11223344u, WordOrder::kABCD, w);
-  EXPECT_THAT(w, ElementsAre(0x1122, 0x3344));
-  EncodeU32(0x11223344u, WordOrder::kCDAB, w);
-  EXPECT_THAT(w, ElementsAre(0x3344, 0x1122));
-  EncodeU32(0x11223344u, WordOrder::kBADC, w);
-  EXPECT_THAT(w, ElementsAre(0x2211, 0x4433));
-  EncodeU32(0x11223344u, WordOrder::kDCBA, w);
-  EXPECT_THAT(w, ElementsAre(0x4433, 0x2211));
-  for (auto o : {WordOrder::kABCD, WordOrder::kCDAB, WordOrder::kBADC, WordOrder::kDCBA}) {
-    EncodeU32(0xDEADBEEFu, o, w);
-    EXPECT_EQ(DecodeU32(w, o), 0xDEADBEEFu);
-  }
-}
-
-TEST(RegisterMapTest, RealAndLrealMatchIeeeBitPatterns) {
-  RegisterEntry e;
-  e.type = DataType::kReal;
-  uint16_t w[4];
-  EncodeEdge(e, 1.5, w);
-  EXPECT_THAT(std::span(w, 2), ElementsAre(0x3FC0, 0x0000));
-  e.word_order = WordOrder::kCDAB;
-  EncodeEdge(e, 1.5, w);
-  EXPECT_THAT(std::span(w, 2), ElementsAre(0x0000, 0x3FC0));
-  e.type = DataType::kLreal;
-  e.word_order = WordOrder::kABCD;
-  EncodeEdge(e, -2.25, w);
-  EXPECT_THAT(w, ElementsAre(0xC002, 0, 0, 0));
-  e.word_order = WordOrder::kDCBA;
-  EncodeEdge(e, -2.25, w);
-  EXPECT_THAT(w, ElementsAre(0, 0, 0, 0x02C0));
-  EXPECT_DOUBLE_EQ(DecodeEdge(e, w), -2.25);
-}
-
+// The codec's bit patterns are tested in tests/modbus; here, the unit conversion in front of it.
 TEST(RegisterMapTest, ScaledIntegersRoundAndSaturate) {
   RegisterEntry e;
   e.type = DataType::kInt;

@@ -20,7 +20,7 @@
 namespace hils::gateway::testing {
 namespace {
 
-using config::Table;
+using modbus::Table;
 using ::testing::HasSubstr;
 using Ms = std::chrono::duration<double, std::milli>;
 
@@ -41,11 +41,11 @@ double ReadEntry(Client& c, const config::RegisterEntry& e) {
                      : modbus_read_registers(c.ctx(), e.address, n, r);
   EXPECT_EQ(rc, n) << e.name << ": " << modbus_strerror(errno);
   switch (e.type) {
-    case config::DataType::kReal:
+    case modbus::DataType::kReal:
       return RealAbcd(r);
-    case config::DataType::kUdint:
+    case modbus::DataType::kUdint:
       return UdintAbcd(r);
-    case config::DataType::kUint:
+    case modbus::DataType::kUint:
       return r[0];
     default:
       ADD_FAILURE() << "type not used by the default map";

@@ -150,9 +150,9 @@ TEST(InteropTest, MbpollReadsEveryEntryAndWritesRoundTrip) {
   int checked = 0;
   for (const auto& e : map.entries) {
     if (e.memory) continue;
-    const std::string t = e.table == config::Table::kInputRegister ? "3" : "4";
-    const std::string suffix = e.type == config::DataType::kReal    ? ":float"
-                               : e.type == config::DataType::kUdint ? ":int"
+    const std::string t = e.table == modbus::Table::kInputRegister ? "3" : "4";
+    const std::string suffix = e.type == modbus::DataType::kReal    ? ":float"
+                               : e.type == modbus::DataType::kUdint ? ":int"
                                                                     : "";
     const std::string text = Mbpoll(g.port(), t + suffix, e.address);
     const auto v = MbpollValue(text, e.address);

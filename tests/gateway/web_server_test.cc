@@ -215,16 +215,16 @@ std::vector<uint16_t> ModbusWords(Client& c, const config::RegisterEntry& e) {
   std::vector<uint16_t> w(e.Width());
   int rc = -1;
   switch (e.table) {
-    case config::Table::kInputRegister:
+    case modbus::Table::kInputRegister:
       rc = modbus_read_input_registers(c.ctx(), e.address, e.Width(), w.data());
       break;
-    case config::Table::kHoldingRegister:
+    case modbus::Table::kHoldingRegister:
       rc = modbus_read_registers(c.ctx(), e.address, e.Width(), w.data());
       break;
-    case config::Table::kCoil:
-    case config::Table::kDiscreteInput: {
+    case modbus::Table::kCoil:
+    case modbus::Table::kDiscreteInput: {
       uint8_t b = 0;
-      rc = e.table == config::Table::kCoil ? modbus_read_bits(c.ctx(), e.address, 1, &b)
+      rc = e.table == modbus::Table::kCoil ? modbus_read_bits(c.ctx(), e.address, 1, &b)
                                            : modbus_read_input_bits(c.ctx(), e.address, 1, &b);
       w[0] = b;
       break;
@@ -293,9 +293,9 @@ TEST(WebServerTest, InfoListsTheMapsValueEntriesAndNoControlsWhenReadOnly) {
     ASSERT_LT(i, regs.size());
     const JsonValue& r = regs[i++];
     EXPECT_EQ(r.Get("name")->string, e.name);
-    EXPECT_EQ(r.Get("table")->string, config::TableName(e.table));
+    EXPECT_EQ(r.Get("table")->string, modbus::TableName(e.table));
     EXPECT_EQ(r.Get("address")->number, e.address);
-    EXPECT_EQ(r.Get("type")->string, config::TypeName(e.type));
+    EXPECT_EQ(r.Get("type")->string, modbus::TypeName(e.type));
     EXPECT_EQ(r.Get("unit")->string, e.unit);
     EXPECT_EQ(r.Get("access")->string, e.access == config::Access::kRW ? "RW" : "R");
     EXPECT_EQ(r.Get("min")->number, e.min);
@@ -356,9 +356,9 @@ TEST(WebServerTest, StateWordsEqualAModbusReadOfTheSameRegisters) {
     EXPECT_EQ(JsonWords(reg), mb) << e.name;
     // value: decoded in the map's unit, checked with the test's own decoders.
     const double v = reg.Get("value")->number;
-    if (e.type == config::DataType::kReal) {
+    if (e.type == modbus::DataType::kReal) {
       EXPECT_EQ(static_cast<float>(v), RealAbcd(mb.data())) << e.name;
-    } else if (e.type == config::DataType::kUdint) {
+    } else if (e.type == modbus::DataType::kUdint) {
       EXPECT_EQ(v, UdintAbcd(mb.data())) << e.name;
     } else {
       EXPECT_EQ(v, mb[0]) << e.name;

@@ -257,7 +257,7 @@ class WriteEdgeTest : public ::testing::Test {
   }
   std::array<uint16_t, 2> Holding(int addr) {
     uint8_t be[4];
-    EXPECT_EQ(image_.ReadRegisters(config::Table::kHoldingRegister, addr, 2, be), Exception::kNone);
+    EXPECT_EQ(image_.ReadRegisters(modbus::Table::kHoldingRegister, addr, 2, be), Exception::kNone);
     return {Be16(be), Be16(be + 2)};
   }
 };
@@ -271,7 +271,7 @@ TEST_F(WriteEdgeTest, EncodesLikeAModbusClientWould) {
   EXPECT_EQ(image_.touched(), std::vector<int>{Entry("target_depth")});
   ASSERT_EQ(image_.WriteEdge(Entry("ahc_mode"), 2, &reason), Exception::kNone) << reason;
   uint8_t be[2];
-  image_.ReadRegisters(config::Table::kHoldingRegister, 7, 1, be);
+  image_.ReadRegisters(modbus::Table::kHoldingRegister, 7, 1, be);
   EXPECT_EQ(Be16(be), 2);
 }
 

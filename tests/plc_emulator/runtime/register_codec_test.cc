@@ -76,15 +76,15 @@ TEST(RegisterCodec, IntegersTwosComplementScaledAndSaturated) {
 TEST(RegisterCodec, AgreesWithGatewayCodecForEveryTypeAndOrder) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-30000, 30000);
-  const std::pair<RegType, config::DataType> types[] = {
-      {RegType::kInt, config::DataType::kInt},   {RegType::kUint, config::DataType::kUint},
-      {RegType::kDint, config::DataType::kDint}, {RegType::kUdint, config::DataType::kUdint},
-      {RegType::kReal, config::DataType::kReal}, {RegType::kLreal, config::DataType::kLreal}};
-  const std::pair<WordOrder, config::WordOrder> orders[] = {
-      {WordOrder::kAbcd, config::WordOrder::kABCD},
-      {WordOrder::kCdab, config::WordOrder::kCDAB},
-      {WordOrder::kBadc, config::WordOrder::kBADC},
-      {WordOrder::kDcba, config::WordOrder::kDCBA}};
+  const std::pair<RegType, modbus::DataType> types[] = {
+      {RegType::kInt, modbus::DataType::kInt},   {RegType::kUint, modbus::DataType::kUint},
+      {RegType::kDint, modbus::DataType::kDint}, {RegType::kUdint, modbus::DataType::kUdint},
+      {RegType::kReal, modbus::DataType::kReal}, {RegType::kLreal, modbus::DataType::kLreal}};
+  const std::pair<WordOrder, modbus::WordOrder> orders[] = {
+      {WordOrder::kAbcd, modbus::WordOrder::kABCD},
+      {WordOrder::kCdab, modbus::WordOrder::kCDAB},
+      {WordOrder::kBadc, modbus::WordOrder::kBADC},
+      {WordOrder::kDcba, modbus::WordOrder::kDCBA}};
   for (const auto& [t, ct] : types) {
     for (const auto& [w, cw] : orders) {
       for (double scale : {1.0, 0.1}) {
@@ -97,13 +97,14 @@ TEST(RegisterCodec, AgreesWithGatewayCodecForEveryTypeAndOrder) {
           const double v = u(rng);
           uint16_t mine[4] = {}, theirs[4] = {};
           EncodeRegisters(s, v, mine);
-          config::EncodeEdge(e, v, std::span<uint16_t>(theirs, 4));
+          modbus::EncodeValue(e.Format(), v, std::span<uint16_t>(theirs, 4));
           for (int i = 0; i < RegisterCount(t); ++i) {
             ASSERT_EQ(mine[i], theirs[i]) << TypeName(t) << " order " << static_cast<int>(w)
                                           << " value " << v << " word " << i;
           }
-          EXPECT_EQ(DecodeRegisters(s, mine),
-                    config::DecodeEdge(e, std::span<const uint16_t>(theirs, RegisterCount(t))));
+          EXPECT_EQ(
+              DecodeRegisters(s, mine),
+              modbus::DecodeValue(e.Format(), std::span<const uint16_t>(theirs, RegisterCount(t))));
         }
       }
     }

@@ -33,16 +33,17 @@ double ServerValue(FakeModbusServer& s, const std::string& name) {
   const config::RegisterEntry* e = Map().Find(name);
   return s.With([&](modbus_mapping_t* m) {
     const uint16_t* base =
-        e->table == config::Table::kInputRegister ? m->tab_input_registers : m->tab_registers;
-    return config::DecodeEdge(*e, std::span<const uint16_t>(base + e->address, e->Width()));
+        e->table == modbus::Table::kInputRegister ? m->tab_input_registers : m->tab_registers;
+    return modbus::DecodeValue(e->Format(),
+                               std::span<const uint16_t>(base + e->address, e->Width()));
   });
 }
 
 void SetServerValue(modbus_mapping_t* m, const std::string& name, double edge) {
   const config::RegisterEntry* e = Map().Find(name);
   uint16_t* base =
-      e->table == config::Table::kInputRegister ? m->tab_input_registers : m->tab_registers;
-  config::EncodeEdge(*e, edge, std::span<uint16_t>(base + e->address, e->Width()));
+      e->table == modbus::Table::kInputRegister ? m->tab_input_registers : m->tab_registers;
+  modbus::EncodeValue(e->Format(), edge, std::span<uint16_t>(base + e->address, e->Width()));
 }
 
 IoBindingConfig Bindings(const std::string& hb_safe = "0") {
@@ -72,11 +73,11 @@ void ToyPlant(FakeModbusServer& server) {
   server.set_hook([step_addr](const FakeModbusServer::Request& r, modbus_mapping_t* m) {
     if ((r.function == 0x10 || r.function == 0x06) && r.address == step_addr) {
       const config::RegisterEntry* v = Map().Find("valve_cmd");
-      const double valve = config::DecodeEdge(
-          *v, std::span<const uint16_t>(m->tab_registers + v->address, v->Width()));
+      const double valve = modbus::DecodeValue(
+          v->Format(), std::span<const uint16_t>(m->tab_registers + v->address, v->Width()));
       const config::RegisterEntry* d = Map().Find("manifold_depth");
-      const double depth = config::DecodeEdge(
-          *d, std::span<const uint16_t>(m->tab_input_registers + d->address, d->Width()));
+      const double depth = modbus::DecodeValue(
+          d->Format(), std::span<const uint16_t>(m->tab_input_registers + d->address, d->Width()));
       SetServerValue(m, "manifold_depth", depth + valve / 100.0 * kSpeedMps * kCycleS);
     }
   });
@@ -245,7 +246,8 @@ TEST(ScanRuntime, ReconnectsAfterServerRestartWritingSafeOutputsFirst) {
   second.set_hook([&](const FakeModbusServer::Request& r, modbus_mapping_t*) {
     if (r.function == 0x10 && r.address == valve_addr) {
       const config::RegisterEntry* v = Map().Find("valve_cmd");
-      valves.push_back(config::DecodeEdge(*v, std::span<const uint16_t>(r.values.data(), 2)));
+      valves.push_back(
+          modbus::DecodeValue(v->Format(), std::span<const uint16_t>(r.values.data(), 2)));
     }
   });
   ASSERT_TRUE(wait_for([&] { return second.requests(0x10) >= 10; }));

@@ -84,16 +84,17 @@ bindings:
   auto server_value = [&](const config::RegisterEntry* e) {
     return server.With([&](modbus_mapping_t* m) {
       const uint16_t* base =
-          e->table == config::Table::kInputRegister ? m->tab_input_registers : m->tab_registers;
-      return config::DecodeEdge(*e, std::span<const uint16_t>(base + e->address, e->Width()));
+          e->table == modbus::Table::kInputRegister ? m->tab_input_registers : m->tab_registers;
+      return modbus::DecodeValue(e->Format(),
+                                 std::span<const uint16_t>(base + e->address, e->Width()));
     });
   };
   for (int i = 0; i < 3; ++i) ASSERT_TRUE(rt.Cycle(i * 10'000'000LL));
   EXPECT_EQ(server_value(valve), 40.0);
   EXPECT_EQ(server_value(hb), 3.0);
   server.With([&](modbus_mapping_t* m) {  // the plant goes deep: the program divides by 0
-    config::EncodeEdge(*depth, 150.0,
-                       std::span<uint16_t>(m->tab_input_registers + depth->address, 2));
+    modbus::EncodeValue(depth->Format(), 150.0,
+                        std::span<uint16_t>(m->tab_input_registers + depth->address, 2));
     return 0;
   });
   for (int i = 3; i < 10; ++i) EXPECT_TRUE(rt.Cycle(i * 10'000'000LL));  // keeps serving
