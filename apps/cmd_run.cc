@@ -18,7 +18,7 @@
 #include "apps/commands.h"
 #include "gateway/gateway.h"
 #include "gateway/register_image.h"
-#include "plc_emulator/runtime/register_map_specs.h"
+#include "modbus/registers.h"
 #include "plc_emulator/runtime/softplc.h"
 #include "sim/offline_run.h"
 #include "sim/plant.h"
@@ -85,18 +85,17 @@ struct CaseRun {
 
 // Operator write of the AHC mode register (an HMI would do this), before the PLC starts.
 void WriteMode(const config::RegisterMap& map, int port, int mode) {
-  const auto specs = plc::SpecsFromMap(map);
-  const auto it = std::find_if(specs.begin(), specs.end(), [](const plc::RegisterSpec& s) {
-    return s.signal == "ahc_mode" && s.writable;
+  const auto& specs = map.entries;
+  const auto it = std::find_if(specs.begin(), specs.end(), [](const config::RegisterEntry& s) {
+    return s.signal == "ahc_mode" && s.access == config::Access::kRW;
   });
   if (it == specs.end()) throw std::runtime_error(map.file + ": no writable ahc_mode entry");
   plc::ModbusTcpOptions o;
   o.port = port;
   plc::ModbusTcpTransport io(o);
   uint16_t regs[4];
-  plc::EncodeRegisters(*it, mode, regs);
-  if (!io.Connect() ||
-      io.WriteRegisters(it->address, plc::Width(*it), regs) != plc::IoStatus::kOk) {
+  modbus::EncodeValue(it->Format(), mode, regs);
+  if (!io.Connect() || io.WriteRegisters(it->address, it->Width(), regs) != plc::IoStatus::kOk) {
     throw std::runtime_error("writing ahc_mode: " + io.last_error());
   }
 }

@@ -3,4 +3,4 @@
 file(GLOB_RECURSE PLC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(plc_emulator STATIC ${PLC_SOURCES} ${CMAKE_SOURCE_DIR}/cmake/empty.cc)
 target_include_directories(plc_emulator PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(plc_emulator PUBLIC hils_config PkgConfig::MODBUS Threads::Threads fmt::fmt)
+target_link_libraries(plc_emulator PUBLIC hils_config hils_modbus PkgConfig::MODBUS Threads::Threads fmt::fmt)

@@ -8,14 +8,15 @@
 namespace hils::plc {
 namespace {
 
-int ReadLimit(RegTable t) { return IsBitTable(t) ? kMaxReadBits : kMaxReadRegisters; }
-int WriteLimit(RegTable t) { return IsBitTable(t) ? kMaxWriteBits : kMaxWriteRegisters; }
+using config::Access;
+using config::RegisterEntry;
+using modbus::Table;
 
 // Sorted [start, end) address intervals the map defines in `table`.
-std::vector<std::pair<int, int>> Coverage(const std::vector<RegisterSpec>& map, RegTable table) {
+std::vector<std::pair<int, int>> Coverage(const std::vector<RegisterEntry>& map, Table table) {
   std::vector<std::pair<int, int>> iv;
   for (const auto& e : map) {
-    if (e.table == table) iv.emplace_back(e.address, e.address + Width(e));
+    if (e.table == table) iv.emplace_back(e.address, e.End());
   }
   std::sort(iv.begin(), iv.end());
   std::vector<std::pair<int, int>> merged;
@@ -37,21 +38,22 @@ bool Covered(const std::vector<std::pair<int, int>>& cov, int from, int to) {
   return false;
 }
 
-std::vector<IoBatch> Plan(const std::vector<IoPoint>& points, const std::vector<RegisterSpec>* map,
+std::vector<IoBatch> Plan(const std::vector<IoPoint>& points, const std::vector<RegisterEntry>* map,
                           bool for_write) {
-  std::map<RegTable, std::vector<size_t>> by_table;
-  for (size_t i = 0; i < points.size(); ++i) by_table[points[i].spec.table].push_back(i);
+  std::map<Table, std::vector<size_t>> by_table;
+  for (size_t i = 0; i < points.size(); ++i) by_table[points[i].entry.table].push_back(i);
   std::vector<IoBatch> batches;
   for (auto& [table, idx] : by_table) {
-    std::sort(idx.begin(), idx.end(),
-              [&](size_t a, size_t b) { return points[a].spec.address < points[b].spec.address; });
+    std::sort(idx.begin(), idx.end(), [&](size_t a, size_t b) {
+      return points[a].entry.address < points[b].entry.address;
+    });
     const auto cov = map ? Coverage(*map, table) : std::vector<std::pair<int, int>>{};
-    const int limit = for_write ? WriteLimit(table) : ReadLimit(table);
+    const int limit = for_write ? modbus::MaxWriteQuantity(table) : modbus::MaxReadQuantity(table);
     IoBatch cur;
     bool open = false;
     for (size_t i : idx) {
-      const RegisterSpec& s = points[i].spec;
-      const int a = s.address, b = s.address + Width(s);
+      const RegisterEntry& e = points[i].entry;
+      const int a = e.address, b = e.End();
       if (open) {
         const int end = cur.address + cur.count;
         const bool joinable = for_write ? (a == end || b <= end) : Covered(cov, end, a);
@@ -73,15 +75,14 @@ std::vector<IoBatch> Plan(const std::vector<IoPoint>& points, const std::vector<
 // A signal may be bound by several entries (a plant output and its FC03 mirror; valve_cmd
 // written by the PLC and read back as applied). Outputs take the first writable entry; inputs
 // prefer the plant's read-only tables, then any entry, in file order.
-const RegisterSpec* FindBySignal(const std::vector<RegisterSpec>& map, const std::string& signal,
-                                 Direction dir) {
-  const RegisterSpec* any = nullptr;
+const RegisterEntry* FindBySignal(const std::vector<RegisterEntry>& map, const std::string& signal,
+                                  Direction dir) {
+  const RegisterEntry* any = nullptr;
   for (const auto& e : map) {
     if (e.memory || e.signal != signal) continue;
-    const bool plant_table =
-        e.table == RegTable::kInputRegister || e.table == RegTable::kDiscreteInput;
+    const bool plant_table = !modbus::IsWritableTable(e.table);
     if (dir == Direction::kOutput) {
-      if (e.writable && !plant_table) return &e;
+      if (e.access == Access::kRW && !plant_table) return &e;
     } else if (plant_table) {
       return &e;
     }
@@ -90,7 +91,7 @@ const RegisterSpec* FindBySignal(const std::vector<RegisterSpec>& map, const std
   return any;
 }
 
-const RegisterSpec* FindByName(const std::vector<RegisterSpec>& map, const std::string& name) {
+const RegisterEntry* FindByName(const std::vector<RegisterEntry>& map, const std::string& name) {
   for (const auto& e : map) {
     if (e.name == name) return &e;
   }
@@ -135,7 +136,7 @@ IoBindingConfig LoadIoBindingsFile(const std::string& path) {
 }
 
 std::vector<IoBatch> PlanReads(const std::vector<IoPoint>& points,
-                               const std::vector<RegisterSpec>& map) {
+                               const std::vector<RegisterEntry>& map) {
   return Plan(points, &map, false);
 }
 
@@ -143,15 +144,15 @@ std::vector<IoBatch> PlanWrites(const std::vector<IoPoint>& points) {
   return Plan(points, nullptr, true);
 }
 
-IoPlan BuildIoPlan(const IoBindingConfig& config, const std::vector<RegisterSpec>& map,
+IoPlan BuildIoPlan(const IoBindingConfig& config, const std::vector<RegisterEntry>& map,
                    const std::string& map_name, ScanProgram& program) {
   IoPlan plan;
   std::map<std::string, int> output_entries;  // entry name -> binding index
   for (size_t i = 0; i < config.bindings.size(); ++i) {
     const BindingDecl& d = config.bindings[i];
-    const RegisterSpec* spec =
+    const RegisterEntry* entry =
         !d.signal.empty() ? FindBySignal(map, d.signal, d.direction) : FindByName(map, d.entry);
-    if (spec == nullptr) {
+    if (entry == nullptr) {
       if (!d.signal.empty()) {
         d.node.Fail("signal", fmt::format("signal '{}' is not bound in the register map {}",
                                           d.signal, map_name));
@@ -159,18 +160,18 @@ IoPlan BuildIoPlan(const IoBindingConfig& config, const std::vector<RegisterSpec
       d.node.Fail("entry", fmt::format("no entry '{}' in the register map {}", d.entry, map_name));
     }
     const char* key = d.signal.empty() ? "entry" : "signal";
-    if (spec->memory) {
-      d.node.Fail(key, fmt::format("'{}' is a memory block; bind a typed entry", spec->name));
+    if (entry->memory) {
+      d.node.Fail(key, fmt::format("'{}' is a memory block; bind a typed entry", entry->name));
     }
     if (d.direction == Direction::kOutput) {
-      if (!spec->writable || spec->table == RegTable::kInputRegister ||
-          spec->table == RegTable::kDiscreteInput) {
-        d.node.Fail("direction", fmt::format("'{}' is read-only ({} {}) and cannot be an output",
-                                             spec->name, TableName(spec->table), spec->address));
+      if (entry->access != Access::kRW || !modbus::IsWritableTable(entry->table)) {
+        d.node.Fail("direction",
+                    fmt::format("'{}' is read-only ({} {}) and cannot be an output", entry->name,
+                                modbus::TableName(entry->table), entry->address));
       }
-      if (auto [it, fresh] = output_entries.emplace(spec->name, static_cast<int>(i)); !fresh) {
-        d.node.Fail(key,
-                    fmt::format("'{}' is already written by bindings[{}]", spec->name, it->second));
+      if (auto [it, fresh] = output_entries.emplace(entry->name, static_cast<int>(i)); !fresh) {
+        d.node.Fail(
+            key, fmt::format("'{}' is already written by bindings[{}]", entry->name, it->second));
       }
     }
     const auto handle = program.Resolve(d.variable);
@@ -178,16 +179,15 @@ IoPlan BuildIoPlan(const IoBindingConfig& config, const std::vector<RegisterSpec
       d.node.Fail("variable", fmt::format("no variable '{}' in the program", d.variable));
     }
     const std::string type = program.TypeOf(*handle);
-    if (IsBitTable(spec->table) && type != "BOOL") {
+    if (modbus::IsBitTable(entry->table) && type != "BOOL") {
       d.node.Fail("variable", fmt::format("'{}' is {} but {} '{}' is a bit", d.variable, type,
-                                          TableName(spec->table), spec->name));
+                                          modbus::TableName(entry->table), entry->name));
     }
-    IoPoint p{*handle, d.variable, *spec, d.safe, d.hold, d.safe};
+    IoPoint p{*handle, d.variable, *entry, d.safe, d.hold, d.safe};
     (d.direction == Direction::kInput ? plan.inputs : plan.outputs).push_back(std::move(p));
   }
-  if (const RegisterSpec* e = FindBySignal(map, config.lockstep_signal, Direction::kOutput);
-      e != nullptr && e->writable &&
-      (e->table == RegTable::kHoldingRegister || e->table == RegTable::kCoil)) {
+  if (const RegisterEntry* e = FindBySignal(map, config.lockstep_signal, Direction::kOutput);
+      e != nullptr && e->access == Access::kRW && modbus::IsWritableTable(e->table)) {
     plan.step_request = *e;
   }
   plan.reads = PlanReads(plan.inputs, map);

@@ -19,7 +19,8 @@
 #include <vector>
 
 #include "config/loader/config_node.h"
-#include "plc_emulator/runtime/register_codec.h"
+#include "config/loader/register_map.h"
+#include "modbus/spec.h"
 #include "plc_emulator/runtime/scan_program.h"
 
 namespace hils::plc {
@@ -51,7 +52,7 @@ IoBindingConfig LoadIoBindingsFile(const std::string& path);
 struct IoPoint {
   int handle = -1;
   std::string variable;
-  RegisterSpec spec;
+  config::RegisterEntry entry;
   double safe = 0.0;
   bool hold = false;
   double last = 0.0;  // last value written (hold)
@@ -59,37 +60,31 @@ struct IoPoint {
 
 /// One Modbus request of a scan: a contiguous address range of one table.
 struct IoBatch {
-  RegTable table = RegTable::kHoldingRegister;
+  modbus::Table table = modbus::Table::kHoldingRegister;
   int address = 0;
   int count = 0;               // registers or bits
   std::vector<size_t> points;  // indices into IoPlan::inputs or ::outputs
 };
-
-/// Spec limits per request (Modbus Application Protocol v1.1b3).
-inline constexpr int kMaxReadRegisters = 125;   // FC03/FC04, sections 6.3/6.4
-inline constexpr int kMaxReadBits = 2000;       // FC01/FC02, sections 6.1/6.2
-inline constexpr int kMaxWriteRegisters = 123;  // FC16, section 6.12
-inline constexpr int kMaxWriteBits = 1968;      // FC15, section 6.11
 
 struct IoPlan {
   std::vector<IoPoint> inputs;
   std::vector<IoPoint> outputs;
   std::vector<IoBatch> reads;
   std::vector<IoBatch> writes;
-  std::optional<RegisterSpec> step_request;  // set when the map has the lockstep signal
+  std::optional<config::RegisterEntry> step_request;  // set when the map has the lockstep signal
 };
 
-/// Read batches for `points` over `map`: ranges may bridge unbound but mapped addresses, never a
-/// gap in the map; each within the per-request limit.
+/// Read batches for `points` over the map's entries: ranges may bridge unbound but mapped
+/// addresses, never a gap in the map; each within the per-request limit (modbus/spec.h).
 std::vector<IoBatch> PlanReads(const std::vector<IoPoint>& points,
-                               const std::vector<RegisterSpec>& map);
+                               const std::vector<config::RegisterEntry>& map);
 /// Write batches: only exactly adjacent outputs merge (a write never touches an unbound entry).
 std::vector<IoBatch> PlanWrites(const std::vector<IoPoint>& points);
 
 /// Resolves every binding against the map and the program; ConfigError with the binding's
 /// file:line for an unknown signal/entry/variable, a read-only output, a duplicate output, or a
 /// bit entry bound to a non-BOOL. `map_name` appears in messages.
-IoPlan BuildIoPlan(const IoBindingConfig& config, const std::vector<RegisterSpec>& map,
+IoPlan BuildIoPlan(const IoBindingConfig& config, const std::vector<config::RegisterEntry>& map,
                    const std::string& map_name, ScanProgram& program);
 
 }  // namespace hils::plc

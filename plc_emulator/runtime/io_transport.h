@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-#include "plc_emulator/runtime/register_codec.h"
+#include "modbus/spec.h"
 
 namespace hils::plc {
 
@@ -21,9 +21,9 @@ class IoTransport {
   virtual void Close() = 0;
   virtual bool connected() const = 0;
   /// FC03 / FC04 by table.
-  virtual IoStatus ReadRegisters(RegTable table, int address, int count, uint16_t* out) = 0;
+  virtual IoStatus ReadRegisters(modbus::Table table, int address, int count, uint16_t* out) = 0;
   /// FC01 / FC02 by table; one byte (0/1) per bit.
-  virtual IoStatus ReadBits(RegTable table, int address, int count, uint8_t* out) = 0;
+  virtual IoStatus ReadBits(modbus::Table table, int address, int count, uint8_t* out) = 0;
   /// FC16 (holding registers).
   virtual IoStatus WriteRegisters(int address, int count, const uint16_t* values) = 0;
   /// FC15 (coils).

@@ -86,20 +86,21 @@ IoStatus ModbusTcpTransport::Check(int rc, int expected, const char* what) {
   return IoStatus::kLinkDown;
 }
 
-IoStatus ModbusTcpTransport::ReadRegisters(RegTable table, int address, int count, uint16_t* out) {
+IoStatus ModbusTcpTransport::ReadRegisters(modbus::Table table, int address, int count,
+                                           uint16_t* out) {
   if (!connected_) return IoStatus::kLinkDown;
-  const int rc = table == RegTable::kInputRegister
+  const int rc = table == modbus::Table::kInputRegister
                      ? modbus_read_input_registers(ctx_, address, count, out)
                      : modbus_read_registers(ctx_, address, count, out);
-  return Check(rc, count, table == RegTable::kInputRegister ? "FC04" : "FC03");
+  return Check(rc, count, table == modbus::Table::kInputRegister ? "FC04" : "FC03");
 }
 
-IoStatus ModbusTcpTransport::ReadBits(RegTable table, int address, int count, uint8_t* out) {
+IoStatus ModbusTcpTransport::ReadBits(modbus::Table table, int address, int count, uint8_t* out) {
   if (!connected_) return IoStatus::kLinkDown;
-  const int rc = table == RegTable::kDiscreteInput
+  const int rc = table == modbus::Table::kDiscreteInput
                      ? modbus_read_input_bits(ctx_, address, count, out)
                      : modbus_read_bits(ctx_, address, count, out);
-  return Check(rc, count, table == RegTable::kDiscreteInput ? "FC02" : "FC01");
+  return Check(rc, count, table == modbus::Table::kDiscreteInput ? "FC02" : "FC01");
 }
 
 IoStatus ModbusTcpTransport::WriteRegisters(int address, int count, const uint16_t* values) {

@@ -29,8 +29,8 @@ class ModbusTcpTransport final : public IoTransport {
   bool Connect() override;
   void Close() override;
   bool connected() const override { return connected_; }
-  IoStatus ReadRegisters(RegTable table, int address, int count, uint16_t* out) override;
-  IoStatus ReadBits(RegTable table, int address, int count, uint8_t* out) override;
+  IoStatus ReadRegisters(modbus::Table table, int address, int count, uint16_t* out) override;
+  IoStatus ReadBits(modbus::Table table, int address, int count, uint8_t* out) override;
   IoStatus WriteRegisters(int address, int count, const uint16_t* values) override;
   IoStatus WriteBits(int address, int count, const uint8_t* values) override;
   std::string last_error() const override { return last_error_; }

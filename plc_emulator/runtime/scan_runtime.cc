@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include "modbus/registers.h"
+
 namespace hils::plc {
 
 int64_t MonotonicNs() {
@@ -94,7 +96,7 @@ bool ScanRuntime::EnsureConnected(int64_t mono_ns) {
 bool ScanRuntime::ReadInputs() {
   for (const IoBatch& b : plan_.reads) {
     IoStatus st;
-    if (IsBitTable(b.table)) {
+    if (modbus::IsBitTable(b.table)) {
       TimedRequest(
           rtt_read_, [&] { return io_.ReadBits(b.table, b.address, b.count, bits_.data()); }, &st);
     } else {
@@ -106,9 +108,12 @@ bool ScanRuntime::ReadInputs() {
     if (st == IoStatus::kException) continue;  // keep the last good input image
     for (size_t i : b.points) {
       const IoPoint& p = plan_.inputs[i];
-      const int off = p.spec.address - b.address;
-      const double v = IsBitTable(b.table) ? (bits_[off] ? 1.0 : 0.0)
-                                           : DecodeRegisters(p.spec, regs_.data() + off);
+      const int off = p.entry.address - b.address;
+      const double v =
+          modbus::IsBitTable(b.table)
+              ? (bits_[off] ? 1.0 : 0.0)
+              : modbus::DecodeValue(p.entry.Format(),
+                                    std::span<const uint16_t>(regs_.data() + off, p.entry.Width()));
       program_.Set(p.handle, v);
     }
   }
@@ -121,15 +126,16 @@ bool ScanRuntime::WriteOutputs(bool safe) {
       IoPoint& p = plan_.outputs[i];
       const double v = !safe ? program_.Get(p.handle) : p.hold ? p.last : p.safe;
       p.last = v;
-      const int off = p.spec.address - b.address;
-      if (IsBitTable(b.table)) {
+      const int off = p.entry.address - b.address;
+      if (modbus::IsBitTable(b.table)) {
         bits_[off] = v != 0.0 ? 1 : 0;
       } else {
-        EncodeRegisters(p.spec, v, regs_.data() + off);
+        modbus::EncodeValue(p.entry.Format(), v,
+                            std::span<uint16_t>(regs_.data() + off, p.entry.Width()));
       }
     }
     IoStatus st;
-    if (IsBitTable(b.table)) {
+    if (modbus::IsBitTable(b.table)) {
       TimedRequest(
           rtt_write_, [&] { return io_.WriteBits(b.address, b.count, bits_.data()); }, &st);
     } else {
@@ -143,22 +149,25 @@ bool ScanRuntime::WriteOutputs(bool safe) {
 
 bool ScanRuntime::StepRequest() {
   if (!plan_.step_request) return true;
-  const RegisterSpec& s = *plan_.step_request;
+  const config::RegisterEntry& s = *plan_.step_request;
   ++step_counter_;
   IoStatus st;
-  if (IsBitTable(s.table)) {
+  if (modbus::IsBitTable(s.table)) {
     const uint8_t bit = 1;
     TimedRequest(
         rtt_step_, [&] { return io_.WriteBits(s.address, 1, &bit); }, &st);
   } else {
     uint16_t r[4];
     // A counter that wraps within the entry's integer range (UINT: 16 bit).
-    const double v = s.type == RegType::kInt || s.type == RegType::kUint || s.type == RegType::kBool
-                         ? static_cast<double>(step_counter_ & 0x7FFF)
-                         : static_cast<double>(step_counter_ & 0x7FFFFFFF);
-    EncodeRegisters(s, s.type == RegType::kBool ? 1.0 : v, r);
+    using modbus::DataType;
+    const double v =
+        s.type == DataType::kInt || s.type == DataType::kUint || s.type == DataType::kBool
+            ? static_cast<double>(step_counter_ & 0x7FFF)
+            : static_cast<double>(step_counter_ & 0x7FFFFFFF);
+    modbus::EncodeValue(s.Format(), s.type == DataType::kBool ? 1.0 : v,
+                        std::span<uint16_t>(r, s.Width()));
     TimedRequest(
-        rtt_step_, [&] { return io_.WriteRegisters(s.address, Width(s), r); }, &st);
+        rtt_step_, [&] { return io_.WriteRegisters(s.address, s.Width(), r); }, &st);
   }
   return st != IoStatus::kLinkDown;
 }

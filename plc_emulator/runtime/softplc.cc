@@ -6,7 +6,6 @@
 #include <filesystem>
 
 #include "config/loader/register_map.h"
-#include "plc_emulator/runtime/register_map_specs.h"
 
 namespace hils::plc {
 
@@ -52,7 +51,7 @@ Softplc::Softplc(const SoftplcConfig& config, LogFn log) {
     throw config::ConfigError(config.io_file + ":1: program: no PROGRAM named (here or --name)");
   }
   program_ = StScanProgram::FromFiles(ProjectSources(config), name);
-  IoPlan plan = BuildIoPlan(io_cfg, SpecsFromMap(map), config.map_file, *program_);
+  IoPlan plan = BuildIoPlan(io_cfg, map.entries, config.map_file, *program_);
   if (config.runtime.lockstep && !plan.step_request) {
     throw config::ConfigError(config.map_file + ":1: lockstep needs an entry bound to signal '" +
                               io_cfg.lockstep_signal + "'");

@@ -13,7 +13,6 @@
 #include "gateway/register_image.h"
 #include "plc_emulator/runtime/fake_program.h"
 #include "plc_emulator/runtime/modbus_tcp_transport.h"
-#include "plc_emulator/runtime/register_map_specs.h"
 #include "plc_emulator/runtime/scan_runtime.h"
 #include "sim/plant_interface.h"
 
@@ -99,8 +98,8 @@ bindings:
   plc::RuntimeOptions ro;
   ro.lockstep = true;
   ro.max_cycles = cycles;
-  plc::ScanRuntime rt(prog, plc::BuildIoPlan(bindings, plc::SpecsFromMap(go.map), "map", prog), io,
-                      ro, [](const std::string&) {});
+  plc::ScanRuntime rt(prog, plc::BuildIoPlan(bindings, go.map.entries, "map", prog), io, ro,
+                      [](const std::string&) {});
   std::atomic<bool> stop{false};
   LoopResult r;
   r.report = rt.Run(stop);

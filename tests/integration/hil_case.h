@@ -17,7 +17,7 @@
 
 #include "gateway/gateway.h"
 #include "gateway/register_image.h"
-#include "plc_emulator/runtime/register_map_specs.h"
+#include "modbus/registers.h"
 #include "plc_emulator/runtime/softplc.h"
 #include "sim/offline_run.h"
 #include "sim/plant.h"
@@ -98,15 +98,15 @@ inline HilKpis RunHil(const sim::Scenario& sc, int mode, const std::string& out_
   });
   try {
     // Operator: AHC mode into its holding register before the first scan.
-    const auto specs = plc::SpecsFromMap(go.map);
+    const auto& specs = go.map.entries;
     for (const auto& s : specs) {
-      if (s.signal == "ahc_mode" && s.writable) {
+      if (s.signal == "ahc_mode" && s.access == config::Access::kRW) {
         plc::ModbusTcpOptions o;
         o.port = gw.port();
         plc::ModbusTcpTransport op(o);
         uint16_t r[4];
-        plc::EncodeRegisters(s, mode, r);
-        if (!op.Connect() || op.WriteRegisters(s.address, plc::Width(s), r) != plc::IoStatus::kOk) {
+        modbus::EncodeValue(s.Format(), mode, r);
+        if (!op.Connect() || op.WriteRegisters(s.address, s.Width(), r) != plc::IoStatus::kOk) {
           throw std::runtime_error("ahc_mode write failed: " + op.last_error());
         }
       }

@@ -1,4 +1,3 @@
-hils_add_test(register_codec_test LIBS plc_emulator)
 hils_add_test(io_binding_test LIBS plc_emulator)
 hils_add_test(scan_runtime_test LIBS plc_emulator)
 hils_add_test(st_runtime_test LIBS plc_emulator)

@@ -8,17 +8,20 @@
 #include <gtest/gtest.h>
 
 #include "config/loader/register_map.h"
+#include "modbus/registers.h"
 #include "plc_emulator/runtime/fake_program.h"
-#include "plc_emulator/runtime/register_map_specs.h"
 
 namespace hils::plc {
 namespace {
 
+using config::RegisterEntry;
+using modbus::DataType;
+using modbus::Table;
 using testing::FakeProgram;
 using ::testing::HasSubstr;
 
-std::vector<RegisterSpec> DefaultMap() {
-  return SpecsFromMap(config::ParseRegisterMap(HILS_SOURCE_DIR "/config/register_map.yaml"));
+std::vector<RegisterEntry> DefaultMap() {
+  return config::ParseRegisterMap(HILS_SOURCE_DIR "/config/register_map.yaml").entries;
 }
 
 FakeProgram Program() {
@@ -38,7 +41,7 @@ IoBindingConfig Bindings(const std::string& yaml) {
   return LoadIoBindings(config::Node::LoadString(yaml, "io.yaml"));
 }
 
-std::string ErrorOf(const std::string& yaml, const std::vector<RegisterSpec>& map) {
+std::string ErrorOf(const std::string& yaml, const std::vector<RegisterEntry>& map) {
   FakeProgram p = Program();
   try {
     BuildIoPlan(Bindings(yaml), map, "map.yaml", p);
@@ -64,11 +67,11 @@ bindings:
                                   DefaultMap(), "register_map.yaml", p);
   // Input registers 2..28 bridge unbound-but-mapped entries: one FC04 of 27 registers.
   ASSERT_EQ(plan.reads.size(), 2u);
-  EXPECT_EQ(plan.reads[0].table, RegTable::kInputRegister);
+  EXPECT_EQ(plan.reads[0].table, Table::kInputRegister);
   EXPECT_EQ(plan.reads[0].address, 2);
   EXPECT_EQ(plan.reads[0].count, 27);
   EXPECT_EQ(plan.reads[0].points.size(), 4u);
-  EXPECT_EQ(plan.reads[1].table, RegTable::kHoldingRegister);  // target_depth, FC03
+  EXPECT_EQ(plan.reads[1].table, Table::kHoldingRegister);  // target_depth, FC03
   EXPECT_EQ(plan.reads[1].address, 0);
   EXPECT_EQ(plan.reads[1].count, 2);
   // valve_cmd 4-5, plc_heartbeat 6, (ahc_mode 7 not bound), sample_id_echo 8-9: two FC16.
@@ -78,25 +81,25 @@ bindings:
   EXPECT_EQ(plan.writes[1].address, 8);
   EXPECT_EQ(plan.writes[1].count, 2);
   // valve_cmd binds the writable holding register, not the read-only "applied" mirror.
-  EXPECT_EQ(plan.outputs[0].spec.name, "valve_cmd");
+  EXPECT_EQ(plan.outputs[0].entry.name, "valve_cmd");
   ASSERT_TRUE(plan.step_request.has_value());
   EXPECT_EQ(plan.step_request->address, 10);
 }
 
-RegisterSpec Ir(const std::string& name, int address, RegType type = RegType::kReal) {
-  RegisterSpec s;
+RegisterEntry Ir(const std::string& name, int address, DataType type = DataType::kReal) {
+  RegisterEntry s;
   s.name = name;
   s.signal = name;
-  s.table = RegTable::kInputRegister;
+  s.table = Table::kInputRegister;
   s.address = address;
   s.type = type;
   return s;
 }
 
-IoPoint Point(const RegisterSpec& s) { return IoPoint{0, s.name, s, 0.0}; }
+IoPoint Point(const RegisterEntry& s) { return IoPoint{0, s.name, s, 0.0}; }
 
 TEST(IoBinding, ReadsNeverSpanAGapInTheMap) {
-  const std::vector<RegisterSpec> map = {Ir("a", 0), Ir("b", 2), Ir("c", 10)};
+  const std::vector<RegisterEntry> map = {Ir("a", 0), Ir("b", 2), Ir("c", 10)};
   const auto batches = PlanReads({Point(map[0]), Point(map[2])}, map);
   ASSERT_EQ(batches.size(), 2u);  // 4..9 unmapped: the gateway would answer exception 02
   EXPECT_EQ(batches[0].count, 2);
@@ -107,7 +110,7 @@ TEST(IoBinding, ReadsNeverSpanAGapInTheMap) {
 }
 
 TEST(IoBinding, ReadsSplitAt125Registers) {
-  std::vector<RegisterSpec> map;
+  std::vector<RegisterEntry> map;
   for (int a = 0; a < 200; a += 2) map.push_back(Ir(fmt::format("r{}", a), a));
   std::vector<IoPoint> pts;
   for (const auto& s : map) pts.push_back(Point(s));
@@ -120,11 +123,11 @@ TEST(IoBinding, ReadsSplitAt125Registers) {
 }
 
 TEST(IoBinding, WritesMergeOnlyAdjacentOutputsAndSplitAt123) {
-  std::vector<RegisterSpec> map;
+  std::vector<RegisterEntry> map;
   for (int a = 0; a < 200; ++a) {
-    RegisterSpec s = Ir(fmt::format("h{}", a), a, RegType::kUint);
-    s.table = RegTable::kHoldingRegister;
-    s.writable = true;
+    RegisterEntry s = Ir(fmt::format("h{}", a), a, DataType::kUint);
+    s.table = Table::kHoldingRegister;
+    s.access = config::Access::kRW;
     map.push_back(s);
   }
   std::vector<IoPoint> pts;

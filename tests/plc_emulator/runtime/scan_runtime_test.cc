@@ -11,10 +11,10 @@
 #include <gtest/gtest.h>
 
 #include "config/loader/register_map.h"
+#include "modbus/registers.h"
 #include "plc_emulator/runtime/fake_modbus_server.h"
 #include "plc_emulator/runtime/fake_program.h"
 #include "plc_emulator/runtime/modbus_tcp_transport.h"
-#include "plc_emulator/runtime/register_map_specs.h"
 
 namespace hils::plc {
 namespace {
@@ -28,7 +28,7 @@ const config::RegisterMap& Map() {
   return m;
 }
 
-// Reads an entry of the default map out of the server's image with the gateway's codec.
+// Reads an entry of the default map out of the server's image with the register codec.
 double ServerValue(FakeModbusServer& s, const std::string& name) {
   const config::RegisterEntry* e = Map().Find(name);
   return s.With([&](modbus_mapping_t* m) {
@@ -95,7 +95,7 @@ RuntimeReport RunToyLockstep(FakeModbusServer& server, int cycles, double pace =
   opt.lockstep = true;
   opt.pace = pace;
   opt.max_cycles = cycles;
-  ScanRuntime rt(prog, BuildIoPlan(Bindings(), SpecsFromMap(Map()), "map", prog), io, opt);
+  ScanRuntime rt(prog, BuildIoPlan(Bindings(), Map().entries, "map", prog), io, opt);
   std::atomic<bool> stop{false};
   return rt.Run(stop);
 }
@@ -147,7 +147,7 @@ TEST(ScanRuntime, FaultStopsPlcWithSafeOutputsAndKeepsServing) {
   opt.lockstep = true;
   opt.max_cycles = 5;
   std::vector<std::string> log;
-  ScanRuntime rt(prog, BuildIoPlan(Bindings(), SpecsFromMap(Map()), "map", prog), io, opt,
+  ScanRuntime rt(prog, BuildIoPlan(Bindings(), Map().entries, "map", prog), io, opt,
                  [&](const std::string& s) { log.push_back(s); });
   for (int i = 0; i < 5; ++i) ASSERT_TRUE(rt.Cycle(i * 10000000LL));
   // Running: the 5th output acts on e_4 = e_0 (1 - k v dt / 100)^4.
@@ -183,7 +183,7 @@ TEST(ScanRuntime, FaultWithHeldHeartbeatFreezesIt) {
   opt.lockstep = true;
   opt.max_cycles = 5;
   std::vector<std::string> log;
-  ScanRuntime rt(prog, BuildIoPlan(Bindings("hold"), SpecsFromMap(Map()), "map", prog), io, opt,
+  ScanRuntime rt(prog, BuildIoPlan(Bindings("hold"), Map().entries, "map", prog), io, opt,
                  [&](const std::string& s) { log.push_back(s); });
   for (int i = 0; i < 5; ++i) ASSERT_TRUE(rt.Cycle(i * 10000000LL));
   // Running: the 5th output acts on e_4 = e_0 (1 - k v dt / 100)^4.
@@ -222,7 +222,7 @@ TEST(ScanRuntime, ReconnectsAfterServerRestartWritingSafeOutputsFirst) {
   opt.reconnect_max_s = 0.1;
   std::vector<std::string> log;
   std::mutex log_mu;
-  ScanRuntime rt(prog, BuildIoPlan(Bindings(), SpecsFromMap(Map()), "map", prog), io, opt,
+  ScanRuntime rt(prog, BuildIoPlan(Bindings(), Map().entries, "map", prog), io, opt,
                  [&](const std::string& s) {
                    std::lock_guard<std::mutex> l(log_mu);
                    log.push_back(s);
@@ -270,7 +270,7 @@ TEST(ScanRuntime, RealtimeCyclesOnAbsoluteDeadlines) {
   RuntimeOptions opt;
   opt.cycle_s = 0.005;
   opt.max_cycles = 40;
-  ScanRuntime rt(prog, BuildIoPlan(Bindings(), SpecsFromMap(Map()), "map", prog), io, opt,
+  ScanRuntime rt(prog, BuildIoPlan(Bindings(), Map().entries, "map", prog), io, opt,
                  [](const std::string&) {});
   std::atomic<bool> stop{false};
   const auto t0 = std::chrono::steady_clock::now();

@@ -6,8 +6,9 @@
 #include <gtest/gtest.h>
 
 #include "config/loader/register_map.h"
+#include "modbus/registers.h"
+#include "modbus/spec.h"
 #include "plc_emulator/runtime/fake_modbus_server.h"
-#include "plc_emulator/runtime/register_map_specs.h"
 #include "plc_emulator/runtime/softplc.h"
 
 namespace hils::plc {
@@ -23,17 +24,17 @@ TEST(StRuntime, ShippedBindingResolvesAgainstAhcMain) {
   auto prog = StScanProgram::FromFiles(sources, "AHC_MAIN");
   const auto map = config::ParseRegisterMap(HILS_SOURCE_DIR "/config/register_map.yaml");
   const IoPlan plan = BuildIoPlan(LoadIoBindingsFile(HILS_SOURCE_DIR "/config/softplc/ahc_io.yaml"),
-                                  SpecsFromMap(map), "register_map.yaml", *prog);
+                                  map.entries, "register_map.yaml", *prog);
   // Inputs: one FC04 over the plant block, one FC03 over set-points and mode (docs/softplc.md).
   ASSERT_EQ(plan.reads.size(), 2u);
-  EXPECT_EQ(plan.reads[0].table, RegTable::kInputRegister);
-  EXPECT_EQ(plan.reads[1].table, RegTable::kHoldingRegister);
-  for (const auto& b : plan.reads) EXPECT_LE(b.count, kMaxReadRegisters);
+  EXPECT_EQ(plan.reads[0].table, modbus::Table::kInputRegister);
+  EXPECT_EQ(plan.reads[1].table, modbus::Table::kHoldingRegister);
+  for (const auto& b : plan.reads) EXPECT_LE(b.count, modbus::kMaxReadRegisters);
   // Outputs: valve_cmd + plc_heartbeat adjacent, sample_id_echo apart (ahc_mode between).
   ASSERT_EQ(plan.writes.size(), 2u);
   EXPECT_EQ(plan.writes[0].address, map.Find("valve_cmd")->address);
   ASSERT_TRUE(plan.step_request);
-  for (const auto& p : plan.outputs) EXPECT_TRUE(p.spec.writable) << p.variable;
+  for (const auto& p : plan.outputs) EXPECT_EQ(p.entry.access, config::Access::kRW) << p.variable;
   // An unbound VAR_INPUT would silently read 0 every scan: every one must be bound.
   for (const std::string& v : UnboundInputs(*prog, plan))
     ADD_FAILURE() << "unbound VAR_INPUT " << v;
@@ -76,7 +77,7 @@ bindings:
   RuntimeOptions ro;
   ro.lockstep = true;
   std::vector<std::string> log;
-  ScanRuntime rt(*prog, BuildIoPlan(io, SpecsFromMap(map), "map", *prog), link, ro,
+  ScanRuntime rt(*prog, BuildIoPlan(io, map.entries, "map", *prog), link, ro,
                  [&](const std::string& s) { log.push_back(s); });
   const config::RegisterEntry* depth = map.Find("manifold_depth");
   const config::RegisterEntry* valve = map.Find("valve_cmd");
