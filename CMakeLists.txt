@@ -35,6 +35,7 @@ add_compile_definitions(HILS_WEB_ROOT="${CMAKE_BINARY_DIR}/web")
 include(cmake/HilsTest.cmake)
 include(cmake/NodeToolchain.cmake)
 
+add_subdirectory(modbus)  # before config: the register vocabulary everything else uses
 add_subdirectory(config)
 add_subdirectory(sim)
 add_subdirectory(gateway)

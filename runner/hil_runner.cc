@@ -1,5 +1,6 @@
 #include "runner/hil_runner.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -12,7 +13,7 @@
 
 #include "gateway/gateway.h"
 #include "gateway/register_image.h"
-#include "plc_emulator/runtime/register_map_specs.h"
+#include "modbus/registers.h"
 #include "plc_emulator/runtime/softplc.h"
 #include "sim/offline_run.h"
 #include "sim/plant.h"
@@ -28,18 +29,17 @@ double Seconds(std::chrono::steady_clock::time_point t0) {
 
 // Operator write of the AHC mode register (an HMI would do this), before the PLC starts.
 void WriteMode(const config::RegisterMap& map, int port, int mode) {
-  const auto specs = plc::SpecsFromMap(map);
-  const auto it = std::find_if(specs.begin(), specs.end(), [](const plc::RegisterSpec& s) {
-    return s.signal == "ahc_mode" && s.writable;
+  const auto& entries = map.entries;
+  const auto it = std::find_if(entries.begin(), entries.end(), [](const config::RegisterEntry& e) {
+    return e.signal == "ahc_mode" && e.access == config::Access::kRW;
   });
-  if (it == specs.end()) throw std::runtime_error(map.file + ": no writable ahc_mode entry");
+  if (it == entries.end()) throw std::runtime_error(map.file + ": no writable ahc_mode entry");
   plc::ModbusTcpOptions o;
   o.port = port;
   plc::ModbusTcpTransport io(o);
   uint16_t regs[4];
-  plc::EncodeRegisters(*it, mode, regs);
-  if (!io.Connect() ||
-      io.WriteRegisters(it->address, plc::Width(*it), regs) != plc::IoStatus::kOk) {
+  modbus::EncodeValue(it->Format(), mode, regs);
+  if (!io.Connect() || io.WriteRegisters(it->address, it->Width(), regs) != plc::IoStatus::kOk) {
     throw std::runtime_error("writing ahc_mode: " + io.last_error());
   }
 }

@@ -11,10 +11,10 @@
 #include <gtest/gtest.h>
 
 #include "config/loader/register_map.h"
+#include "modbus/registers.h"
 #include "plc_emulator/runtime/fake_modbus_server.h"
 #include "plc_emulator/runtime/fake_program.h"
 #include "plc_emulator/runtime/modbus_tcp_transport.h"
-#include "plc_emulator/runtime/register_map_specs.h"
 
 namespace hils::plc {
 namespace {
@@ -28,21 +28,22 @@ const config::RegisterMap& Map() {
   return m;
 }
 
-// Reads an entry of the default map out of the server's image with the gateway's codec.
+// Reads an entry of the default map out of the server's image with the register codec.
 double ServerValue(FakeModbusServer& s, const std::string& name) {
   const config::RegisterEntry* e = Map().Find(name);
   return s.With([&](modbus_mapping_t* m) {
     const uint16_t* base =
-        e->table == config::Table::kInputRegister ? m->tab_input_registers : m->tab_registers;
-    return config::DecodeEdge(*e, std::span<const uint16_t>(base + e->address, e->Width()));
+        e->table == modbus::Table::kInputRegister ? m->tab_input_registers : m->tab_registers;
+    return modbus::DecodeValue(e->Format(),
+                               std::span<const uint16_t>(base + e->address, e->Width()));
   });
 }
 
 void SetServerValue(modbus_mapping_t* m, const std::string& name, double edge) {
   const config::RegisterEntry* e = Map().Find(name);
   uint16_t* base =
-      e->table == config::Table::kInputRegister ? m->tab_input_registers : m->tab_registers;
-  config::EncodeEdge(*e, edge, std::span<uint16_t>(base + e->address, e->Width()));
+      e->table == modbus::Table::kInputRegister ? m->tab_input_registers : m->tab_registers;
+  modbus::EncodeValue(e->Format(), edge, std::span<uint16_t>(base + e->address, e->Width()));
 }
 
 IoBindingConfig Bindings(const std::string& hb_safe = "0") {
@@ -72,11 +73,11 @@ void ToyPlant(FakeModbusServer& server) {
   server.set_hook([step_addr](const FakeModbusServer::Request& r, modbus_mapping_t* m) {
     if ((r.function == 0x10 || r.function == 0x06) && r.address == step_addr) {
       const config::RegisterEntry* v = Map().Find("valve_cmd");
-      const double valve = config::DecodeEdge(
-          *v, std::span<const uint16_t>(m->tab_registers + v->address, v->Width()));
+      const double valve = modbus::DecodeValue(
+          v->Format(), std::span<const uint16_t>(m->tab_registers + v->address, v->Width()));
       const config::RegisterEntry* d = Map().Find("manifold_depth");
-      const double depth = config::DecodeEdge(
-          *d, std::span<const uint16_t>(m->tab_input_registers + d->address, d->Width()));
+      const double depth = modbus::DecodeValue(
+          d->Format(), std::span<const uint16_t>(m->tab_input_registers + d->address, d->Width()));
       SetServerValue(m, "manifold_depth", depth + valve / 100.0 * kSpeedMps * kCycleS);
     }
   });
@@ -94,7 +95,7 @@ RuntimeReport RunToyLockstep(FakeModbusServer& server, int cycles, double pace =
   opt.lockstep = true;
   opt.pace = pace;
   opt.max_cycles = cycles;
-  ScanRuntime rt(prog, BuildIoPlan(Bindings(), SpecsFromMap(Map()), "map", prog), io, opt);
+  ScanRuntime rt(prog, BuildIoPlan(Bindings(), Map().entries, "map", prog), io, opt);
   std::atomic<bool> stop{false};
   return rt.Run(stop);
 }
@@ -146,7 +147,7 @@ TEST(ScanRuntime, FaultStopsPlcWithSafeOutputsAndKeepsServing) {
   opt.lockstep = true;
   opt.max_cycles = 5;
   std::vector<std::string> log;
-  ScanRuntime rt(prog, BuildIoPlan(Bindings(), SpecsFromMap(Map()), "map", prog), io, opt,
+  ScanRuntime rt(prog, BuildIoPlan(Bindings(), Map().entries, "map", prog), io, opt,
                  [&](const std::string& s) { log.push_back(s); });
   for (int i = 0; i < 5; ++i) ASSERT_TRUE(rt.Cycle(i * 10000000LL));
   // Running: the 5th output acts on e_4 = e_0 (1 - k v dt / 100)^4.
@@ -182,7 +183,7 @@ TEST(ScanRuntime, FaultWithHeldHeartbeatFreezesIt) {
   opt.lockstep = true;
   opt.max_cycles = 5;
   std::vector<std::string> log;
-  ScanRuntime rt(prog, BuildIoPlan(Bindings("hold"), SpecsFromMap(Map()), "map", prog), io, opt,
+  ScanRuntime rt(prog, BuildIoPlan(Bindings("hold"), Map().entries, "map", prog), io, opt,
                  [&](const std::string& s) { log.push_back(s); });
   for (int i = 0; i < 5; ++i) ASSERT_TRUE(rt.Cycle(i * 10000000LL));
   // Running: the 5th output acts on e_4 = e_0 (1 - k v dt / 100)^4.
@@ -221,7 +222,7 @@ TEST(ScanRuntime, ReconnectsAfterServerRestartWritingSafeOutputsFirst) {
   opt.reconnect_max_s = 0.1;
   std::vector<std::string> log;
   std::mutex log_mu;
-  ScanRuntime rt(prog, BuildIoPlan(Bindings(), SpecsFromMap(Map()), "map", prog), io, opt,
+  ScanRuntime rt(prog, BuildIoPlan(Bindings(), Map().entries, "map", prog), io, opt,
                  [&](const std::string& s) {
                    std::lock_guard<std::mutex> l(log_mu);
                    log.push_back(s);
@@ -245,7 +246,8 @@ TEST(ScanRuntime, ReconnectsAfterServerRestartWritingSafeOutputsFirst) {
   second.set_hook([&](const FakeModbusServer::Request& r, modbus_mapping_t*) {
     if (r.function == 0x10 && r.address == valve_addr) {
       const config::RegisterEntry* v = Map().Find("valve_cmd");
-      valves.push_back(config::DecodeEdge(*v, std::span<const uint16_t>(r.values.data(), 2)));
+      valves.push_back(
+          modbus::DecodeValue(v->Format(), std::span<const uint16_t>(r.values.data(), 2)));
     }
   });
   ASSERT_TRUE(wait_for([&] { return second.requests(0x10) >= 10; }));
@@ -268,7 +270,7 @@ TEST(ScanRuntime, RealtimeCyclesOnAbsoluteDeadlines) {
   RuntimeOptions opt;
   opt.cycle_s = 0.005;
   opt.max_cycles = 40;
-  ScanRuntime rt(prog, BuildIoPlan(Bindings(), SpecsFromMap(Map()), "map", prog), io, opt,
+  ScanRuntime rt(prog, BuildIoPlan(Bindings(), Map().entries, "map", prog), io, opt,
                  [](const std::string&) {});
   std::atomic<bool> stop{false};
   const auto t0 = std::chrono::steady_clock::now();
