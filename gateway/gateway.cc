@@ -4,11 +4,6 @@
 
 namespace hils::gateway {
 
-namespace asio = boost::asio;
-using asio::ip::tcp;
-using Clock = std::chrono::steady_clock;
-using sim::Signal;
-
 std::pair<std::string, uint16_t> ParseListen(const std::string& s) {
   const auto colon = s.rfind(':');
   if (colon == std::string::npos) return {s, 1502};

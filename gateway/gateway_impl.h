@@ -24,7 +24,6 @@
 #include <boost/asio.hpp>
 
 #include "config/loader/json.h"
-#include "config/loader/json_reader.h"
 #include "gateway/allow_list.h"
 #include "gateway/event_log.h"
 #include "gateway/gateway.h"
@@ -35,9 +34,6 @@
 #include "sim/results/recorder.h"
 
 namespace hils::gateway {
-
-using config::JsonValue;
-using config::ParseJson;
 
 namespace asio = boost::asio;
 using asio::ip::tcp;

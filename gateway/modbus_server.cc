@@ -4,11 +4,6 @@
 
 namespace hils::gateway {
 
-namespace asio = boost::asio;
-using asio::ip::tcp;
-using Clock = std::chrono::steady_clock;
-using sim::Signal;
-
 // One client connection. Reads whole MBAP frames (pipelined requests are answered in order),
 // drops the client on bad framing, half a frame pending too long, or idleness (checked by the
 // gateway's sweep timer, so a request costs no timer operations).

@@ -2,15 +2,12 @@
 
 #include <fmt/format.h>
 
+#include "config/loader/json_reader.h"
+
 namespace hils::gateway {
 
 using config::JsonValue;
 using config::ParseJson;
-
-namespace asio = boost::asio;
-using asio::ip::tcp;
-using Clock = std::chrono::steady_clock;
-using sim::Signal;
 
 // Push timer: deadlines t0 + n / rate on the steady clock; deadlines missed in a stall are
 // skipped (no burst of pushes to catch up).
