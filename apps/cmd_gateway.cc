@@ -108,14 +108,15 @@ int RunGateway(const Args& a) {
   }
   gw.Run();
   const gateway::GatewayStats s = gw.stats();
-  std::fprintf(stderr,
-               "hils gateway: %ld steps, sim %.3f s in %.3f s wall, %ld late; %ld requests, %ld "
-               "exceptions; %ld connections (%ld refused, %ld dropped); %ld safety events; loop "
-               "latency p50 %.1f / p99 %.1f / max %.1f ms (%ld samples)\n",
-               s.steps, s.sim_time_s, s.wall_time_s, s.late_steps, s.requests, s.exceptions,
-               s.connections, s.refused_connections, s.dropped_connections, s.safety_events,
-               s.loop_latency.p50_ms, s.loop_latency.p99_ms, s.loop_latency.max_ms,
-               s.loop_latency.samples);
+  std::fprintf(
+      stderr,
+      "hils gateway: %ld steps, sim %.3f s in %.3f s wall, %ld late; %ld requests, %ld "
+      "exceptions; %ld connections (%ld refused, %ld dropped); safe state entered %ld, left "
+      "%ld times; loop "
+      "latency p50 %.1f / p99 %.1f / max %.1f ms (%ld samples)\n",
+      s.steps, s.sim_time_s, s.wall_time_s, s.late_steps, s.requests, s.exceptions, s.connections,
+      s.refused_connections, s.dropped_connections, s.safety_events, s.safety_exits,
+      s.loop_latency.p50_ms, s.loop_latency.p99_ms, s.loop_latency.max_ms, s.loop_latency.samples);
   if (!a.http.empty()) {
     std::fprintf(stderr,
                  "hils gateway: web view: %ld pushes, %ld state messages sent, %ld skipped by slow "

@@ -190,6 +190,7 @@ void Gateway::Impl::OnWrite(const std::vector<int>& entries) {
         last_heartbeat_step_ = steps_;
         if (safe_) {  // a watchdog trip (realtime) or a fast trip (either clock)
           safe_ = false;
+          ++safety_exits_;
           Event("safety", "PLC heartbeat back: leaving safe state");
         }
       }
@@ -349,7 +350,8 @@ void Gateway::Impl::Finish() {
     summary_.extra["connections"] = s.connections;
     summary_.extra["refused_connections"] = s.refused_connections;
     summary_.extra["dropped_connections"] = s.dropped_connections;
-    summary_.extra["safety_events"] = s.safety_events;
+    summary_.extra["safety_events"] = s.safety_events;  // entries
+    summary_.extra["safety_exits"] = s.safety_exits;
     summary_.extra["plant_warnings"] = plant_->warnings();
     summary_.extra["loop_latency_samples"] = s.loop_latency.samples;
     summary_.extra["loop_latency_p50_ms"] = s.loop_latency.p50_ms;
@@ -383,6 +385,7 @@ GatewayStats Gateway::Impl::Stats() const {
   s.dropped_connections = dropped_;
   s.active_clients = active_;
   s.safety_events = safety_events_;
+  s.safety_exits = safety_exits_;
   s.safe_state = safe_;
   s.web_clients = web_clients_;
   s.web_pushes = web_pushes_;

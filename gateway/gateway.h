@@ -86,6 +86,7 @@ struct GatewayStats {
   long dropped_connections = 0;  // bad framing or timeouts
   int active_clients = 0;
   long safety_events = 0;  // safe-state entries
+  long safety_exits = 0;   // safe-state exits (a changed heartbeat released it)
   bool safe_state = false;
   LatencyStats loop_latency;
   int web_clients = 0;          // open WebSocket clients

@@ -162,7 +162,7 @@ class Gateway::Impl : public WriteListener, public WebBackend {
 
   // Counters readable from any thread.
   std::atomic<long> steps_{0}, late_steps_{0}, requests_{0}, exceptions_{0}, connections_{0},
-      refused_{0}, dropped_{0}, safety_events_{0};
+      refused_{0}, dropped_{0}, safety_events_{0}, safety_exits_{0};
   std::atomic<int> active_{0}, web_clients_{0};
   std::atomic<long> web_pushes_{0};
   std::atomic<bool> safe_{false};

@@ -181,7 +181,8 @@ TEST(GatewayTest, RealtimeHeartbeatWatchdogEntersAndLeavesSafeState) {
   ASSERT_EQ(modbus_read_input_registers(c.ctx(), status, 1, r), 1);
   EXPECT_EQ(r[0] & sim::kStatusSafeState, 0);
   EXPECT_NEAR(ReadEntry(c, *map.Find("winch_speed")), 0.4, 1e-6);
-  EXPECT_EQ(g.gw().stats().safety_events, 1);
+  EXPECT_EQ(g.gw().stats().safety_events, 1);  // entries and exits counted apart
+  EXPECT_EQ(g.gw().stats().safety_exits, 1);
 }
 
 // Fast trip: the PLC (the client that writes valve_cmd) dies: safe state follows within a few
@@ -229,6 +230,7 @@ TEST(GatewayTest, ValveWriterDisconnectTripsSafeStateAtOnce) {
       ASSERT_EQ(modbus_write_register(back.ctx(), map.Find("plc_heartbeat")->address, 2), 1);
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
       EXPECT_FALSE(g.gw().stats().safe_state);
+      EXPECT_EQ(g.gw().stats().safety_exits, 1);
     }
   }
 }
