@@ -9,6 +9,7 @@
 #include "config/loader/config_node.h"
 #include "gateway/gateway.h"
 #include "gateway/register_image.h"
+#include "runner/hil_runner.h"
 #include "sim/scenario.h"
 #if __has_include("sim/plant.h")
 #include "sim/plant.h"
@@ -26,12 +27,6 @@ std::string DefaultWebRoot() {
 }
 
 namespace {
-
-std::string ResolvePath(const std::string& path) {
-  if (std::filesystem::exists(path) || std::filesystem::path(path).is_absolute()) return path;
-  const std::string in_tree = std::string(HILS_SOURCE_DIR) + "/" + path;
-  return std::filesystem::exists(in_tree) ? in_tree : path;
-}
 
 std::vector<std::string> SplitCommas(const std::string& s) {
   std::vector<std::string> out;
@@ -61,9 +56,9 @@ int RunGateway(const Args& a) {
   std::fprintf(stderr, "hils gateway: the plant (sim/plant.h MakePlant) is not built yet\n");
   return 3;
 #else
-  const sim::Scenario scenario = sim::LoadScenario(ResolvePath(a.scenario));
+  const sim::Scenario scenario = sim::LoadScenario(runner::ProjectPath(a.scenario));
   gateway::GatewayOptions o;
-  o.map = gateway::LoadGatewayMap(ResolvePath(a.map));
+  o.map = gateway::LoadGatewayMap(runner::ProjectPath(a.map));
   const auto [host, port] = gateway::ParseListen(a.listen);
   o.listen_address = host;
   o.port = port;

@@ -18,23 +18,16 @@
 #include "gateway/regmap_format.h"
 #include "modbus/registers.h"
 #include "modbus/spec.h"
+#include "runner/hil_runner.h"
 
 namespace hils::apps {
 namespace {
-
-// A relative default such as config/register_map.yaml is looked up in the working directory
-// first, then in the source tree.
-std::string ResolveMap(const std::string& path) {
-  if (std::filesystem::exists(path) || std::filesystem::path(path).is_absolute()) return path;
-  const std::string in_tree = std::string(HILS_SOURCE_DIR) + "/" + path;
-  return std::filesystem::exists(in_tree) ? in_tree : path;
-}
 
 int Validate(const std::vector<std::string>& files) {
   int bad = 0;
   for (const std::string& f : files) {
     try {
-      const config::RegisterMap m = config::ParseRegisterMap(ResolveMap(f));
+      const config::RegisterMap m = config::ParseRegisterMap(runner::ProjectPath(f));
       const auto errors = config::Validate(m, gateway::KnownSignals());
       for (const auto& e : errors) std::fprintf(stderr, "%s\n", e.c_str());
       if (!errors.empty()) {
@@ -52,7 +45,7 @@ int Validate(const std::vector<std::string>& files) {
 
 // Polls every entry of the map from a running gateway and redraws the values in place.
 int Watch(const std::string& target, const std::string& map_path, int interval_ms, int count) {
-  const config::RegisterMap map = gateway::LoadGatewayMap(ResolveMap(map_path));
+  const config::RegisterMap map = gateway::LoadGatewayMap(runner::ProjectPath(map_path));
   const auto [host, port] = gateway::ParseListen(target);
   modbus_t* ctx = modbus_new_tcp(host.c_str(), port);
   if (!ctx || modbus_connect(ctx) != 0) {
@@ -161,7 +154,7 @@ void AddRegmapCommand(CLI::App& app) {
   auto* show = cmd->add_subcommand("show", "Print the map as a table");
   show->add_option("--map", map_path, "Register map YAML");
   show->callback([] {
-    const auto map = gateway::LoadGatewayMap(ResolveMap(map_path));
+    const auto map = gateway::LoadGatewayMap(runner::ProjectPath(map_path));
     std::fputs(gateway::FormatTable(map).c_str(), stdout);
     ExitCode() = 0;
   });
@@ -173,7 +166,7 @@ void AddRegmapCommand(CLI::App& app) {
       ->check(CLI::IsMember({"csv", "md", "json", "tia"}));
   exp->add_option("-o,--output", out_file, "Write to FILE instead of stdout");
   exp->callback([] {
-    const std::string path = ResolveMap(map_path);
+    const std::string path = runner::ProjectPath(map_path);
     const auto map = gateway::LoadGatewayMap(path);
     // The name in generated headers is the path as given (stable across machines).
     const std::string text = format == "csv"   ? gateway::ExportCsv(map)

@@ -72,8 +72,7 @@ runner::CaseResult RunCase(const sim::Scenario& sc, const RunArgs& a, const std:
 }
 
 int RunMain(const RunArgs& a0) {
-  RunArgs a = a0;
-  a.program = a.program.empty() ? runner::ProjectPath("iec_programs/ahc_main.st") : a.program;
+  const RunArgs& a = a0;
   std::vector<std::string> files;
   if (a.all) {
     for (const auto& e : fs::directory_iterator(runner::ProjectPath("config/scenarios"))) {

@@ -12,6 +12,7 @@
 
 #include "apps/commands.h"
 #include "plc_emulator/runtime/softplc.h"
+#include "runner/hil_runner.h"
 
 namespace hils::apps {
 namespace {
@@ -32,12 +33,6 @@ void InstallHandlers() {
   sigaction(SIGUSR1, &sa, nullptr);
 }
 
-// A default path relative to the working directory, else to the source tree.
-std::string DefaultPath(const std::string& rel) {
-  if (std::filesystem::exists(rel)) return rel;
-  return std::string(HILS_SOURCE_DIR) + "/" + rel;
-}
-
 struct Args {
   std::vector<std::string> programs;
   std::string name, io, map, connect, json_out;
@@ -52,8 +47,8 @@ int RunSoftplc(const Args& a) {
   cfg.program_files = a.programs;
   cfg.project_folder = !a.no_project;
   cfg.program_name = a.name;
-  cfg.io_file = a.io.empty() ? DefaultPath("config/softplc/ahc_io.yaml") : a.io;
-  cfg.map_file = a.map.empty() ? DefaultPath("config/register_map.yaml") : a.map;
+  cfg.io_file = a.io.empty() ? runner::ProjectPath("config/softplc/ahc_io.yaml") : a.io;
+  cfg.map_file = a.map.empty() ? runner::ProjectPath("config/register_map.yaml") : a.map;
   cfg.modbus = plc::ParseHostPort(a.connect);
   cfg.modbus.unit_id = a.unit_id;
   cfg.modbus.response_timeout_s = a.timeout_s;

@@ -1,5 +1,6 @@
 #include "gateway/allow_list.h"
 
+#include <cstdlib>
 #include <stdexcept>
 
 #include <fmt/format.h>

@@ -183,9 +183,10 @@ CaseResult RunUncontrolled(const sim::Scenario& sc, std::optional<double> durati
   return RunOfflineCase(sc, Controller::kNone, duration_s, out_dir);
 }
 
-std::string ProjectPath(const std::string& rel) {
-  if (fs::exists(rel)) return rel;
-  return std::string(HILS_SOURCE_DIR) + "/" + rel;
+std::string ProjectPath(const std::string& path) {
+  if (fs::exists(path) || fs::path(path).is_absolute()) return path;
+  const std::string in_tree = std::string(HILS_SOURCE_DIR) + "/" + path;
+  return fs::exists(in_tree) ? in_tree : path;  // neither: the path as given, for the message
 }
 
 }  // namespace hils::runner

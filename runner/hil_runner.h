@@ -67,8 +67,9 @@ CaseResult RunCase(const sim::Scenario& scenario, const HilOptions& options);
 CaseResult RunUncontrolled(const sim::Scenario& scenario, std::optional<double> duration_s,
                            const std::string& out_dir);
 
-/// A project file: `rel` when it exists relative to the working directory, else under the
-/// source tree (HILS_SOURCE_DIR).
-std::string ProjectPath(const std::string& rel);
+/// A project file: `path` when it exists (or is absolute), else the same path under the source
+/// tree (HILS_SOURCE_DIR) when that exists, else `path` as given (so an error names it). The
+/// one resolver of the `hils` subcommands' default and relative paths.
+std::string ProjectPath(const std::string& path);
 
 }  // namespace hils::runner
