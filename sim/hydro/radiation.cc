@@ -124,6 +124,18 @@ Fit FitOrder(const std::vector<cd>& s, const std::vector<cd>& k, int n) {
   return best;
 }
 
+// max |K_ij(jw)| over the table and the frequency where it is reached (1 rad/s when K = 0).
+std::pair<double, double> KernelPeak(const KernelData& d) {
+  double kmax = 0.0, w_at = 1.0;
+  for (size_t r = 0; r < d.k.size(); ++r) {
+    if (std::abs(d.k[r]) > kmax) {
+      kmax = std::abs(d.k[r]);
+      w_at = d.w[r];
+    }
+  }
+  return {kmax, w_at};
+}
+
 }  // namespace
 
 double RetardationKernel(const HydroDatabase& db, int i, int j, double t_s) {
@@ -180,13 +192,7 @@ RadiationModel FitRadiation(const HydroDatabase& db, const RadiationFitOptions& 
   for (int i = 0; i < 6; ++i) {
     for (int j = 0; j < 6; ++j) {
       const KernelData d = Data(db, i, j);
-      double kmax = 0.0, w_at = 1.0;
-      for (size_t r = 0; r < d.k.size(); ++r) {
-        if (std::abs(d.k[r]) > kmax) {
-          kmax = std::abs(d.k[r]);
-          w_at = d.w[r];
-        }
-      }
+      const auto [kmax, w_at] = KernelPeak(d);
       if (kmax <= 0.0 || kmax < opt.significance * std::sqrt(peak[i] * peak[j])) continue;
       // Normalise: s' = j w / w_at, K' = K / kmax.
       std::vector<cd> s, k;
@@ -216,20 +222,23 @@ RadiationModel FitRadiation(const HydroDatabase& db, const RadiationFitOptions& 
       pair.b(n - 1) = w_at;
       for (int m = 0; m < n; ++m) pair.c(m) = best.p(m) * kmax;
       pair.error_freq = best.error;
-      // Time-domain error against the cosine transform of B.
-      const double t_max = 20.0 * 2.0 * std::numbers::pi / w_at;
-      double num = 0.0, den = 0.0;
-      for (int r = 0; r <= 400; ++r) {
-        const double t = t_max * r / 400.0;
-        const double kt = RetardationKernel(db, i, j, t);
-        num += std::pow(PairImpulse(pair, t) - kt, 2);
-        den += kt * kt;
-      }
-      pair.error_time = std::sqrt(num / std::max(den, 1e-300));
       model.pairs.push_back(pair);
     }
   }
   return model;
+}
+
+double PairTimeError(const HydroDatabase& db, const RadiationPair& pair) {
+  const double w_at = KernelPeak(Data(db, pair.i, pair.j)).second;
+  const double t_max = 20.0 * 2.0 * std::numbers::pi / w_at;
+  double num = 0.0, den = 0.0;
+  for (int r = 0; r <= 400; ++r) {
+    const double t = t_max * r / 400.0;
+    const double kt = RetardationKernel(db, pair.i, pair.j, t);
+    num += std::pow(PairImpulse(pair, t) - kt, 2);
+    den += kt * kt;
+  }
+  return std::sqrt(num / std::max(den, 1e-300));
 }
 
 }  // namespace hils::sim::hydro

@@ -35,7 +35,6 @@ struct RadiationPair {
   RadVector b = RadVector::Zero();
   RadRow c = RadRow::Zero();
   double error_freq = 0.0;  ///< eps_K
-  double error_time = 0.0;  ///< eps_t
 };
 
 struct RadiationFitOptions {
@@ -55,6 +54,11 @@ double RetardationKernel(const HydroDatabase& db, int i, int j, double t_s);
 
 /// Fits every significant pair of the database.
 RadiationModel FitRadiation(const HydroDatabase& db, const RadiationFitOptions& options = {});
+
+/// eps_t = ||h(t) - K(t)|| / ||K(t)|| of a fitted pair: its impulse response h against the
+/// cosine transform K of the database's B_ij, on 401 points over 20 periods of the kernel's
+/// peak frequency. A diagnostic (the plant does not need it, so FitRadiation leaves it out).
+double PairTimeError(const HydroDatabase& db, const RadiationPair& pair);
 
 /// K_ij(jw) of a fitted pair.
 std::complex<double> PairResponse(const RadiationPair& p, double omega_rad_s);

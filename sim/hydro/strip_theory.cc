@@ -21,7 +21,7 @@ cd SineIntegral(cd z) {
     term *= -z2 / (2.0 * n * (2.0 * n + 1.0));
     const cd add = term / (2.0 * n + 1.0);
     sum += add;
-    if (std::abs(add) < 1e-17 * std::abs(sum)) break;
+    if (std::norm(add) < 1e-34 * std::norm(sum)) break;  // |add| < 1e-17 |sum|, no hypot
   }
   return sum;
 }
@@ -39,7 +39,7 @@ cd ExpIntegralE1(cd z) {
       d = 1.0 / d;
       const cd delta = c * d;
       f *= delta;
-      if (std::abs(delta - 1.0) < 1e-16) break;
+      if (std::norm(delta - 1.0) < 1e-32) break;
     }
     return std::exp(-z) / f;
   }
@@ -48,7 +48,7 @@ cd ExpIntegralE1(cd z) {
     term *= -z / static_cast<double>(n);
     const cd add = term / static_cast<double>(n);
     sum += add;
-    if (std::abs(add) < 1e-17 * std::abs(sum) && n > 5) break;
+    if (std::norm(add) < 1e-34 * std::norm(sum) && n > 5) break;
   }
   return -kEulerGamma - std::log(z) - sum;
 }
@@ -63,6 +63,26 @@ struct Contour {
   std::vector<cd> zeta, w, dw;  // points, physical coordinates, dw/dtheta
   double dtheta = 0.0;
 };
+
+// zeta_j^-e for e = 0..max_e on the n contour points zeta_j = e^{i (j + 1/2) pi / n}, which do
+// not depend on the section: made once per database, not once per row, mode and frequency.
+struct ContourPowers {
+  int max_e = 0;
+  std::vector<cd> inv;  // inv[j * (max_e + 1) + e]
+  cd operator()(int j, int e) const { return inv[j * (max_e + 1) + e]; }
+};
+
+ContourPowers MakeContourPowers(int n, int n_mult) {
+  ContourPowers p;
+  p.max_e = 2 * n_mult + 4;
+  p.inv.resize(static_cast<size_t>(n) * (p.max_e + 1));
+  const double dtheta = kPi / n;  // as MakeContour, so zeta is the same to the bit
+  for (int j = 0; j < n; ++j) {
+    const cd z = std::polar(1.0, (j + 0.5) * dtheta);
+    for (int e = 0; e <= p.max_e; ++e) p.inv[j * (p.max_e + 1) + e] = std::pow(z, -e);
+  }
+  return p;
+}
 
 Contour MakeContour(const LewisSection& s, int n) {
   Contour c;
@@ -86,7 +106,7 @@ struct Radiation2d {
 
 // Solves one 2-D radiation problem on the Lewis section. omega = inf: phi = 0 on the surface.
 Radiation2d Solve(const LewisSection& s, double k, bool infinite, Mode mode, int n_mult,
-                  const Contour& c, const std::vector<cd>& source) {
+                  const Contour& c, const ContourPowers& zp, const std::vector<cd>& source) {
   const bool sym = mode == Mode::kHeave;
   const int n = static_cast<int>(c.w.size());
   const int n_src = infinite ? 0 : 1;
@@ -96,7 +116,8 @@ Radiation2d Solve(const LewisSection& s, double k, bool infinite, Mode mode, int
   Eigen::VectorXcd rhs(n);
   const double km = k * s.scale_m;
   for (int r = 0; r < n; ++r) {
-    const cd w = c.w[r], z = c.zeta[r];
+    const cd w = c.w[r];
+    auto zinv = [&](int e) { return zp(r, e); };  // std::pow(zeta_r, -e)
     int col = 0;
     if (!infinite) {
       cd f, g;
@@ -115,18 +136,17 @@ Radiation2d Solve(const LewisSection& s, double k, bool infinite, Mode mode, int
     for (int m = 1; m <= n_mult; ++m, ++col) {
       cd f;
       if (infinite) {
-        f = sym ? kI * std::pow(z, -(2 * m - 1)) : kI * std::pow(z, -2 * m);
+        f = sym ? kI * zinv(2 * m - 1) : kI * zinv(2 * m);
       } else if (sym) {
-        f = std::pow(z, -2 * m) + kI * km *
-                                      (-std::pow(z, -(2 * m - 1)) / (2.0 * m - 1) +
-                                       s.a1 * std::pow(z, -(2 * m + 1)) / (2.0 * m + 1) +
-                                       3.0 * s.a3 * std::pow(z, -(2 * m + 3)) / (2.0 * m + 3));
+        f = zinv(2 * m) + kI * km *
+                              (-zinv(2 * m - 1) / (2.0 * m - 1) +
+                               s.a1 * zinv(2 * m + 1) / (2.0 * m + 1) +
+                               3.0 * s.a3 * zinv(2 * m + 3) / (2.0 * m + 3));
       } else {
-        f = std::pow(z, -(2 * m + 1)) +
-            kI * km *
-                (-std::pow(z, -2 * m) / (2.0 * m) +
-                 s.a1 * std::pow(z, -(2 * m + 2)) / (2.0 * m + 2) +
-                 3.0 * s.a3 * std::pow(z, -(2 * m + 4)) / (2.0 * m + 4));
+        f = zinv(2 * m + 1) + kI * km *
+                                  (-zinv(2 * m) / (2.0 * m) +
+                                   s.a1 * zinv(2 * m + 2) / (2.0 * m + 2) +
+                                   3.0 * s.a3 * zinv(2 * m + 4) / (2.0 * m + 4));
       }
       a_pot(r, col) = f.real();
       a_stream(r, col) = f.imag();
@@ -225,11 +245,15 @@ double LewisHeaveAddedMassInf(const LewisSection& s, double rho) {
   return 0.5 * rho * kPi * s.scale_m * s.scale_m * ((1 + s.a1) * (1 + s.a1) + 3 * s.a3 * s.a3);
 }
 
-SectionCoefficients SectionRadiation(const LewisSection& s, double omega, double rho, double g,
-                                     int n_mult) {
+namespace {
+
+constexpr int kRadiationPoints = 72;  // contour points of the radiation problem
+
+SectionCoefficients SectionRadiationOn(const LewisSection& s, double omega, double rho, double g,
+                                       int n_mult, const ContourPowers& zp) {
   const bool infinite = !std::isfinite(omega);
   const double k = infinite ? 0.0 : omega * omega / g;
-  const Contour c = MakeContour(s, 72);
+  const Contour c = MakeContour(s, kRadiationPoints);
   std::vector<cd> source(c.w.size());
   if (!infinite)
     for (size_t r = 0; r < c.w.size(); ++r) source[r] = SourceF(c.w[r], k);
@@ -241,9 +265,9 @@ SectionCoefficients SectionRadiation(const LewisSection& s, double omega, double
     *b = infinite ? 0.0 : -omega * rho * integral.imag();
     // F = -i w rho I = -(i w a + b): a = rho Re I, b = -w rho Im I.
   };
-  const Radiation2d heave = Solve(s, k, infinite, Mode::kHeave, n_mult, c, source);
-  const Radiation2d sway = Solve(s, k, infinite, Mode::kSway, n_mult, c, source);
-  const Radiation2d rot = Solve(s, k, infinite, Mode::kRoll, n_mult, c, source);
+  const Radiation2d heave = Solve(s, k, infinite, Mode::kHeave, n_mult, c, zp, source);
+  const Radiation2d sway = Solve(s, k, infinite, Mode::kSway, n_mult, c, zp, source);
+  const Radiation2d rot = Solve(s, k, infinite, Mode::kRoll, n_mult, c, zp, source);
   const StripForce fh = Integrate(c, heave.phi);
   const StripForce fs = Integrate(c, sway.phi);
   const StripForce fr = Integrate(c, rot.phi);
@@ -267,6 +291,14 @@ SectionCoefficients SectionRadiation(const LewisSection& s, double omega, double
     out.b22_energy = rho * omega * std::pow(k * kPi * std::abs(sway.q), 2);
   }
   return out;
+}
+
+}  // namespace
+
+SectionCoefficients SectionRadiation(const LewisSection& s, double omega, double rho, double g,
+                                     int n_mult) {
+  return SectionRadiationOn(s, omega, rho, g, n_mult,
+                            MakeContourPowers(kRadiationPoints, n_mult));
 }
 
 HullStations OsvStations(const OsvParticulars& p) {
@@ -412,9 +444,12 @@ HydroDatabase BuildStripTheoryDatabase(const OsvParticulars& p) {
       }
     (*a)(0, 0) = 0.05 * mass;  // surge: documented simplification
   };
+  constexpr int kMultipoles = 12;  // SectionRadiation's default
+  const ContourPowers zp = MakeContourPowers(kRadiationPoints, kMultipoles);
   std::vector<SectionCoefficients> sc_inf(ns);
   for (size_t i = 0; i < ns; ++i)
-    sc_inf[i] = SectionRadiation(h.sections[i], std::numeric_limits<double>::infinity(), rho, g);
+    sc_inf[i] = SectionRadiationOn(h.sections[i], std::numeric_limits<double>::infinity(), rho,
+                                   g, kMultipoles, zp);
   Matrix6d dummy;
   integrate(sc_inf, &db.a_inf, &dummy);
 
@@ -430,7 +465,8 @@ HydroDatabase BuildStripTheoryDatabase(const OsvParticulars& p) {
         p.omega_min_rad_s * std::pow(p.omega_max_rad_s / p.omega_min_rad_s, iw / (nw - 1.0));
     const double k = w * w / g;
     std::vector<SectionCoefficients> sc(ns);
-    for (size_t i = 0; i < ns; ++i) sc[i] = SectionRadiation(h.sections[i], w, rho, g);
+    for (size_t i = 0; i < ns; ++i)
+      sc[i] = SectionRadiationOn(h.sections[i], w, rho, g, kMultipoles, zp);
     Matrix6d a, b;
     integrate(sc, &a, &b);
     db.omega_rad_s.push_back(w);

@@ -81,7 +81,7 @@ TEST(Radiation, OsvFitQuality) {
   EXPECT_GE(m.pairs.size(), 9u);  // 33, 35, 53, 55, 22, 24, 42, 44, 66 at least
   for (const auto& p : m.pairs) {
     std::printf("K%d%d order %d eps_K %.4f eps_t %.3f\n", p.i + 1, p.j + 1, p.order, p.error_freq,
-                p.error_time);
+                PairTimeError(db, p));
     EXPECT_LT(p.error_freq, 0.02) << p.i + 1 << p.j + 1;
     for (int r = 0; r < p.order; ++r) {
       // Stable: all eigenvalues in the left half plane.
