@@ -2,7 +2,9 @@
 
 #include "config/loader/json.h"
 
+#include <charconv>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -160,23 +162,44 @@ int Timeseries::Column(const std::string& name) const {
 }
 
 Timeseries ReadTimeseriesCsv(const std::string& path) {
-  std::ifstream f(path);
+  // The whole file at once, split with memchr and parsed with from_chars (exact, like stod, and
+  // no stream or string per cell): a 600 s record is 60,000 rows.
+  std::ifstream f(path, std::ios::binary);
   if (!f) throw std::runtime_error(fmt::format("{}: cannot open", path));
+  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   Timeseries ts;
-  std::string line;
-  while (std::getline(f, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    if (ts.columns.empty()) {
-      ts.columns = cells;
-      continue;
+  const char* p = text.data();
+  const char* const end = p + text.size();
+  long line_no = 0;
+  while (p < end) {
+    const char* eol = static_cast<const char*>(std::memchr(p, '\n', end - p));
+    if (!eol) eol = end;
+    ++line_no;
+    const char* line_end = eol > p && eol[-1] == '\r' ? eol - 1 : eol;
+    if (line_end > p && *p != '#') {
+      if (ts.columns.empty()) {
+        for (const char* c = p; c <= line_end;) {
+          const char* comma = static_cast<const char*>(std::memchr(c, ',', line_end - c));
+          if (!comma) comma = line_end;
+          ts.columns.emplace_back(c, comma);
+          c = comma + 1;
+        }
+      } else {
+        std::vector<double>& row = ts.rows.emplace_back();
+        row.reserve(ts.columns.size());
+        for (const char* c = p; c <= line_end;) {
+          double v = 0.0;
+          const auto [next, ec] = std::from_chars(c, line_end, v);
+          if (ec != std::errc() || (next != line_end && *next != ',')) {
+            throw std::runtime_error(fmt::format("{}:{}: column {}: not a number", path, line_no,
+                                                 row.size() + 1));
+          }
+          row.push_back(v);
+          c = next + 1;
+        }
+      }
     }
-    std::vector<double> row;
-    for (const auto& c : cells) row.push_back(std::stod(c));
-    ts.rows.push_back(std::move(row));
+    p = eol + 1;
   }
   return ts;
 }
