@@ -138,15 +138,15 @@ Radiation2d Solve(const LewisSection& s, double k, bool infinite, Mode mode, int
       if (infinite) {
         f = sym ? kI * zinv(2 * m - 1) : kI * zinv(2 * m);
       } else if (sym) {
-        f = zinv(2 * m) + kI * km *
-                              (-zinv(2 * m - 1) / (2.0 * m - 1) +
-                               s.a1 * zinv(2 * m + 1) / (2.0 * m + 1) +
-                               3.0 * s.a3 * zinv(2 * m + 3) / (2.0 * m + 3));
+        f = zinv(2 * m) +
+            kI * km *
+                (-zinv(2 * m - 1) / (2.0 * m - 1) + s.a1 * zinv(2 * m + 1) / (2.0 * m + 1) +
+                 3.0 * s.a3 * zinv(2 * m + 3) / (2.0 * m + 3));
       } else {
-        f = zinv(2 * m + 1) + kI * km *
-                                  (-zinv(2 * m) / (2.0 * m) +
-                                   s.a1 * zinv(2 * m + 2) / (2.0 * m + 2) +
-                                   3.0 * s.a3 * zinv(2 * m + 4) / (2.0 * m + 4));
+        f = zinv(2 * m + 1) +
+            kI * km *
+                (-zinv(2 * m) / (2.0 * m) + s.a1 * zinv(2 * m + 2) / (2.0 * m + 2) +
+                 3.0 * s.a3 * zinv(2 * m + 4) / (2.0 * m + 4));
       }
       a_pot(r, col) = f.real();
       a_stream(r, col) = f.imag();
@@ -297,8 +297,7 @@ SectionCoefficients SectionRadiationOn(const LewisSection& s, double omega, doub
 
 SectionCoefficients SectionRadiation(const LewisSection& s, double omega, double rho, double g,
                                      int n_mult) {
-  return SectionRadiationOn(s, omega, rho, g, n_mult,
-                            MakeContourPowers(kRadiationPoints, n_mult));
+  return SectionRadiationOn(s, omega, rho, g, n_mult, MakeContourPowers(kRadiationPoints, n_mult));
 }
 
 HullStations OsvStations(const OsvParticulars& p) {
@@ -448,8 +447,8 @@ HydroDatabase BuildStripTheoryDatabase(const OsvParticulars& p) {
   const ContourPowers zp = MakeContourPowers(kRadiationPoints, kMultipoles);
   std::vector<SectionCoefficients> sc_inf(ns);
   for (size_t i = 0; i < ns; ++i)
-    sc_inf[i] = SectionRadiationOn(h.sections[i], std::numeric_limits<double>::infinity(), rho,
-                                   g, kMultipoles, zp);
+    sc_inf[i] = SectionRadiationOn(h.sections[i], std::numeric_limits<double>::infinity(), rho, g,
+                                   kMultipoles, zp);
   Matrix6d dummy;
   integrate(sc_inf, &db.a_inf, &dummy);
 

@@ -191,8 +191,8 @@ Timeseries ReadTimeseriesCsv(const std::string& path) {
           double v = 0.0;
           const auto [next, ec] = std::from_chars(c, line_end, v);
           if (ec != std::errc() || (next != line_end && *next != ',')) {
-            throw std::runtime_error(fmt::format("{}:{}: column {}: not a number", path, line_no,
-                                                 row.size() + 1));
+            throw std::runtime_error(
+                fmt::format("{}:{}: column {}: not a number", path, line_no, row.size() + 1));
           }
           row.push_back(v);
           c = next + 1;
