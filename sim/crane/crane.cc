@@ -202,18 +202,30 @@ CraneState DisplacedCraneState(const CraneModel& m, const Vector6d& xi) {
   return s;
 }
 
+void GeneralisedForce(const CraneModel& m, const CraneState& s, const CraneInputs& in,
+                      Eigen::VectorXd* Q) {
+  Q->setZero(m.mb.n());
+  multibody::AddGravity(m.mb, s.mb.q, Vector3d(0, 0, -m.crane.gravity_mps2), Q);
+  multibody::AddPointForce(Q, m.barge_body, m.barge.p_OB, Vector3d(0, 0, m.barge.buoyancy_N));
+  Q->segment<12>(12 * m.barge_body) += m.H.transpose() * in.f_hydro;
+  multibody::AddPointForce(Q, m.upper_body, m.p_tip_upper, in.f_tip_W);
+}
+
 Eigen::VectorXd GeneralisedForce(const CraneModel& m, const CraneState& s, const CraneInputs& in) {
-  Eigen::VectorXd Q = Eigen::VectorXd::Zero(m.mb.n());
-  multibody::AddGravity(m.mb, s.mb.q, Vector3d(0, 0, -m.crane.gravity_mps2), &Q);
-  multibody::AddPointForce(&Q, m.barge_body, m.barge.p_OB, Vector3d(0, 0, m.barge.buoyancy_N));
-  Q.segment<12>(12 * m.barge_body) += m.H.transpose() * in.f_hydro;
-  multibody::AddPointForce(&Q, m.upper_body, m.p_tip_upper, in.f_tip_W);
+  Eigen::VectorXd Q;
+  GeneralisedForce(m, s, in, &Q);
   return Q;
 }
 
+void StepInPlace(const CraneModel& m, CraneState* s, const CraneInputs& in, CraneStepWork* w) {
+  GeneralisedForce(m, *s, in, &w->Q);
+  multibody::StepInPlace(m.mb, &s->mb, w->Q, m.crane.del_step_s, &w->mb);
+}
+
 CraneState Step(const CraneModel& m, const CraneState& s, const CraneInputs& in) {
-  CraneState out;
-  out.mb = multibody::Step(m.mb, s.mb, GeneralisedForce(m, s, in), m.crane.del_step_s);
+  CraneState out = s;
+  CraneStepWork work;
+  StepInPlace(m, &out, in, &work);
   return out;
 }
 

@@ -112,8 +112,19 @@ CraneState DisplacedCraneState(const CraneModel& m, const Vector6d& xi);
 
 /// Generalised force at the state's q: gravity, buoyancy at B, H^T f_hydro, rope at the tip.
 Eigen::VectorXd GeneralisedForce(const CraneModel& m, const CraneState& s, const CraneInputs& in);
+/// The same into *Q (resized to n; no allocation once sized).
+void GeneralisedForce(const CraneModel& m, const CraneState& s, const CraneInputs& in,
+                      Eigen::VectorXd* Q);
 /// One DEL step of m.crane.del_step_s.
 CraneState Step(const CraneModel& m, const CraneState& s, const CraneInputs& in);
+
+/// Scratch of a step in place (no physics).
+struct CraneStepWork {
+  Eigen::VectorXd Q;
+  multibody::StepWork mb;
+};
+/// The same step in place, equal to Step's to the bit.
+void StepInPlace(const CraneModel& m, CraneState* s, const CraneInputs& in, CraneStepWork* work);
 
 /// Vessel generalised displacement xi (6) and velocity.
 Vector6d Xi(const CraneModel& m, const CraneState& s);

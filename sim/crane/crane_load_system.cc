@@ -57,7 +57,7 @@ void StartMacroStep(const CraneLoadParams& p, CraneLoadState* s, const Vector6d&
   CraneInputs in;
   in.f_hydro = f_hydro;
   in.f_tip_W = s->f_tip_avg;
-  s->crane1 = Step(p.crane, s->crane0, in);
+  StepInPlace(p.crane, &s->crane1, in, &s->work);  // crane1 == crane0 before: the step from t_k
   if (!s->crane1.mb.converged || !s->crane1.mb.q.allFinite()) {
     ++s->warnings;
     s->numeric_fault = true;

@@ -44,9 +44,10 @@ CraneLoadParams MakeCraneLoadParams(const CraneModel& crane, const rope::RopePar
 
 struct CraneLoadState {
   long long step = 0;
-  int substep = 0;    ///< plant steps done inside the current macro step (0 = DEL due)
-  CraneState crane0;  ///< DEL state at the macro step's start t_k
-  CraneState crane1;  ///< DEL state at its end t_{k+1}
+  int substep = 0;     ///< plant steps done inside the current macro step (0 = DEL due)
+  CraneState crane0;   ///< DEL state at the macro step's start t_k
+  CraneState crane1;   ///< DEL state at its end t_{k+1}
+  CraneStepWork work;  ///< the DEL step's scratch (no physics; not part of the state's meaning)
   Vector3d tip_p0 = Vector3d::Zero(), tip_p1 = Vector3d::Zero();  ///< tip at t_k, t_{k+1}
   Vector6d xi0 = Vector6d::Zero(), xi1 = Vector6d::Zero();        ///< xi at t_k, t_{k+1}
   Vector6d xi_dot1 = Vector6d::Zero();                            ///< xi_dot at t_{k+1}

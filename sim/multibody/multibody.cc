@@ -343,62 +343,74 @@ double KineticEnergy(const MultibodyParams& p, const Eigen::VectorXd& v) {
   return t;
 }
 
-MultibodyState Step(const MultibodyParams& p, const MultibodyState& s, const Eigen::VectorXd& Q,
-                    double h_s) {
+void StepInPlace(const MultibodyParams& p, MultibodyState* s, const Eigen::VectorXd& Q, double h_s,
+                 StepWork* w) {
   assert(Q.size() == p.n());
-  MultibodyState out = s;
-  if (out.lambda.size() != p.num_rows) out.lambda = Eigen::VectorXd::Zero(p.num_rows);
-  if (out.lambda_prev.size() != p.num_rows) out.lambda_prev = out.lambda;
+  MultibodyState& st = *s;
+  if (st.lambda.size() != p.num_rows) st.lambda = Eigen::VectorXd::Zero(p.num_rows);
+  if (st.lambda_prev.size() != p.num_rows) st.lambda_prev = st.lambda;
   // Warm start: linear extrapolation of the multipliers.
-  const Eigen::VectorXd lambda_k1 = s.lambda;
-  out.lambda = 2.0 * s.lambda - out.lambda_prev;
+  w->lambda_k1 = st.lambda;
+  st.lambda = 2.0 * w->lambda_k1 - st.lambda_prev;
   const double h2 = h_s * h_s;
   // Constraint directions at q_k (fixed during the iteration: Eq. 9 uses Phi_q(q_k)).
-  std::vector<Vector3d> xa, xb;
-  EvaluateAll(p, s.q, &xa, &xb);
+  EvaluateAll(p, st.q, &w->xa, &w->xb);
 
-  Eigen::VectorXd g = Q;
-  ApplyJacobianT(p, xa, xb, out.lambda, &g);
-  Eigen::VectorXd dq(p.n());
+  Eigen::VectorXd& g = w->g;
+  Eigen::VectorXd& dq = w->dq;
+  Eigen::VectorXd& q_new = w->q_new;
+  g = Q;
+  ApplyJacobianT(p, w->xa, w->xb, st.lambda, &g);
+  dq.resize(p.n());
   ApplyInverseMass(p, g, &dq);
-  Eigen::VectorXd q_new = s.q + h_s * s.v_half + h2 * dq;
-  if (!out.factor || out.refactor_next) {
-    out.factor = Factor(p, s.q, q_new);
-    out.refactor_next = false;
-    ++out.refactor_count;
+  q_new = st.q + h_s * st.v_half + h2 * dq;
+  if (!st.factor || st.refactor_next) {
+    st.factor = Factor(p, st.q, q_new);
+    st.refactor_next = false;
+    ++st.refactor_count;
   }
-  Eigen::VectorXd r(p.num_rows), dl(p.num_rows);
+  Eigen::VectorXd& r = w->r;
+  Eigen::VectorXd& dl = w->dl;
+  r.resize(p.num_rows);
+  dl.resize(p.num_rows);
   int it = 0, refactors = 0;
   double res = Residual(p, q_new, &r);
   while (res > p.tolerance && it < p.max_iterations) {
     dl.noalias() =
-        out.factor->inverse * r;  // dq = -M^-1 Phi_q(q_k)^T A^-1 Phi, dlambda = -A^-1 Phi / h^2
+        st.factor->inverse * r;  // dq = -M^-1 Phi_q(q_k)^T A^-1 Phi, dlambda = -A^-1 Phi / h^2
     g.setZero();
-    ApplyJacobianT(p, xa, xb, dl, &g);
+    ApplyJacobianT(p, w->xa, w->xb, dl, &g);
     ApplyInverseMass(p, g, &dq);
     q_new -= dq;
-    out.lambda -= dl / h2;
+    st.lambda -= dl / h2;
     ++it;
     const double prev_res = res;
     res = Residual(p, q_new, &r);
     // Slow or diverging quasi-Newton: refactor the exact Newton matrix at the current iterate.
     if (res > p.refactor_ratio * prev_res && refactors < 3) {
-      out.factor = Factor(p, s.q, q_new);
-      ++out.refactor_count;
+      st.factor = Factor(p, st.q, q_new);
+      ++st.refactor_count;
       ++refactors;
     }
   }
-  out.lambda_prev = lambda_k1;
-  out.converged = res <= p.tolerance;
-  out.iterations = it;
-  out.residual = res;
-  out.refactor_next = it > p.refactor_after_iterations || !out.converged;
-  Eigen::VectorXd v_half_new = (q_new - s.q) / h_s;
-  out.a_prev = (v_half_new - s.v_half) / h_s;
-  out.v_half = std::move(v_half_new);
-  out.q = std::move(q_new);
-  out.t_s = s.t_s + h_s;
-  ++out.steps;
+  st.lambda_prev.swap(w->lambda_k1);
+  st.converged = res <= p.tolerance;
+  st.iterations = it;
+  st.residual = res;
+  st.refactor_next = it > p.refactor_after_iterations || !st.converged;
+  dq = (q_new - st.q) / h_s;  // v_half at t + h
+  st.a_prev = (dq - st.v_half) / h_s;
+  st.v_half.swap(dq);
+  st.q.swap(q_new);
+  st.t_s += h_s;
+  ++st.steps;
+}
+
+MultibodyState Step(const MultibodyParams& p, const MultibodyState& s, const Eigen::VectorXd& Q,
+                    double h_s) {
+  MultibodyState out = s;
+  StepWork work;
+  StepInPlace(p, &out, Q, h_s, &work);
   return out;
 }
 

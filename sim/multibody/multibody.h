@@ -191,4 +191,15 @@ double KineticEnergy(const MultibodyParams& p, const Eigen::VectorXd& v);
 MultibodyState Step(const MultibodyParams& p, const MultibodyState& s, const Eigen::VectorXd& Q,
                     double h_s);
 
+/// Scratch vectors of a step (no physics: sized on first use, so a step in place allocates
+/// nothing once warm).
+struct StepWork {
+  Eigen::VectorXd g, dq, q_new, r, dl, lambda_k1;
+  std::vector<Vector3d> xa, xb;
+};
+
+/// The same step in place: *s becomes the state at t + h_s, equal to Step's to the bit.
+void StepInPlace(const MultibodyParams& p, MultibodyState* s, const Eigen::VectorXd& Q, double h_s,
+                 StepWork* work);
+
 }  // namespace hils::sim::multibody
