@@ -78,17 +78,38 @@ void TimeseriesWriter::Close() {
 void TimeseriesWriter::Write(const LogRow& row) {
   if (!file_) return;
   const SignalFrame& s = row.signals;
-  std::string line = fmt::format(
-      "{:.4f},{:.5f},{:.5f},{:.5f},{:.5f},{:.5f},{:.5f},{:.5f},{:.5f},{:.5f},{:.5f},{:.4f},{:.5f},"
-      "{:.4f},{}\n",
-      At(s, Signal::kSimTime), row.wave_elevation_m, At(s, Signal::kVesselHeave),
-      At(s, Signal::kVesselRoll) * kRadToDeg, At(s, Signal::kVesselPitch) * kRadToDeg,
-      At(s, Signal::kTipHeave), At(s, Signal::kTipHeaveVelocity), At(s, Signal::kManifoldDepth),
-      At(s, Signal::kManifoldVelocity), row.target_depth_m, At(s, Signal::kRopePayout),
-      At(s, Signal::kRopeTension) / 1000.0, At(s, Signal::kWinchSpeed),
-      At(s, Signal::kValveCmd) * 100.0, StatusWord(At(s, Signal::kPlantStatus)));
-  if (fault_column_) line.insert(line.size() - 1, fmt::format(",{}", row.fault_mask));
-  std::fputs(line.c_str(), file_);
+  // Fixed-point cells by std::to_chars (correctly rounded, as printf's %.Nf; no format string
+  // parsed and no string built per row).
+  // A fixed-point double has at most 309 + 1 + 1 + 5 characters: 17 cells always fit.
+  char line[17 * 320];
+  char* p = line;
+  char* const end = line + sizeof(line) - 8;
+  auto cell = [&](double v, int decimals) {
+    if (p != line) *p++ = ',';
+    p = std::to_chars(p, end, v, std::chars_format::fixed, decimals).ptr;
+  };
+  cell(At(s, Signal::kSimTime), 4);
+  cell(row.wave_elevation_m, 5);
+  cell(At(s, Signal::kVesselHeave), 5);
+  cell(At(s, Signal::kVesselRoll) * kRadToDeg, 5);
+  cell(At(s, Signal::kVesselPitch) * kRadToDeg, 5);
+  cell(At(s, Signal::kTipHeave), 5);
+  cell(At(s, Signal::kTipHeaveVelocity), 5);
+  cell(At(s, Signal::kManifoldDepth), 5);
+  cell(At(s, Signal::kManifoldVelocity), 5);
+  cell(row.target_depth_m, 5);
+  cell(At(s, Signal::kRopePayout), 5);
+  cell(At(s, Signal::kRopeTension) / 1000.0, 4);
+  cell(At(s, Signal::kWinchSpeed), 5);
+  cell(At(s, Signal::kValveCmd) * 100.0, 4);
+  *p++ = ',';
+  p = std::to_chars(p, end, StatusWord(At(s, Signal::kPlantStatus))).ptr;
+  if (fault_column_) {
+    *p++ = ',';
+    p = std::to_chars(p, end, row.fault_mask).ptr;
+  }
+  *p++ = '\n';
+  std::fwrite(line, 1, p - line, file_);
   ++rows_;
   const auto now = std::chrono::steady_clock::now();
   if (now - last_flush_ >= kFlushInterval) {
@@ -161,13 +182,15 @@ int Timeseries::Column(const std::string& name) const {
   return -1;
 }
 
-Timeseries ReadTimeseriesCsv(const std::string& path) {
-  // The whole file at once, split with memchr and parsed with from_chars (exact, like stod, and
-  // no stream or string per cell): a 600 s record is 60,000 rows.
+namespace {
+
+// Calls on_line(line_no, begin, end) for each line of a file that is neither empty nor a `#`
+// comment; the whole file is read at once and split with memchr.
+template <typename OnLine>
+void ForEachCsvLine(const std::string& path, OnLine on_line) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw std::runtime_error(fmt::format("{}: cannot open", path));
   const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  Timeseries ts;
   const char* p = text.data();
   const char* const end = p + text.size();
   long line_no = 0;
@@ -176,32 +199,89 @@ Timeseries ReadTimeseriesCsv(const std::string& path) {
     if (!eol) eol = end;
     ++line_no;
     const char* line_end = eol > p && eol[-1] == '\r' ? eol - 1 : eol;
-    if (line_end > p && *p != '#') {
-      if (ts.columns.empty()) {
-        for (const char* c = p; c <= line_end;) {
-          const char* comma = static_cast<const char*>(std::memchr(c, ',', line_end - c));
-          if (!comma) comma = line_end;
-          ts.columns.emplace_back(c, comma);
-          c = comma + 1;
-        }
-      } else {
-        std::vector<double>& row = ts.rows.emplace_back();
-        row.reserve(ts.columns.size());
-        for (const char* c = p; c <= line_end;) {
-          double v = 0.0;
-          const auto [next, ec] = std::from_chars(c, line_end, v);
-          if (ec != std::errc() || (next != line_end && *next != ',')) {
-            throw std::runtime_error(
-                fmt::format("{}:{}: column {}: not a number", path, line_no, row.size() + 1));
-          }
-          row.push_back(v);
-          c = next + 1;
-        }
-      }
-    }
+    if (line_end > p && *p != '#') on_line(line_no, p, line_end);
     p = eol + 1;
   }
+}
+
+std::vector<std::string> SplitHeader(const char* p, const char* end) {
+  std::vector<std::string> out;
+  for (const char* c = p; c <= end;) {
+    const char* comma = static_cast<const char*>(std::memchr(c, ',', end - c));
+    if (!comma) comma = end;
+    out.emplace_back(c, comma);
+    c = comma + 1;
+  }
+  return out;
+}
+
+// One cell at c (up to a comma or end), parsed exactly (from_chars, as stod); returns the
+// character after its comma.
+const char* ParseCell(const char* c, const char* end, double* v, const std::string& path,
+                      long line_no, size_t column) {
+  const auto [next, ec] = std::from_chars(c, end, *v);
+  if (ec != std::errc() || (next != end && *next != ',')) {
+    throw std::runtime_error(
+        fmt::format("{}:{}: column {}: not a number", path, line_no, column + 1));
+  }
+  return next + 1;
+}
+
+}  // namespace
+
+Timeseries ReadTimeseriesCsv(const std::string& path) {
+  Timeseries ts;
+  ForEachCsvLine(path, [&](long line_no, const char* p, const char* end) {
+    if (ts.columns.empty()) {
+      ts.columns = SplitHeader(p, end);
+      return;
+    }
+    std::vector<double>& row = ts.rows.emplace_back();
+    row.reserve(ts.columns.size());
+    for (const char* c = p; c <= end;) {
+      double v = 0.0;
+      c = ParseCell(c, end, &v, path, line_no, row.size());
+      row.push_back(v);
+    }
+  });
   return ts;
+}
+
+std::vector<std::vector<double>> ReadTimeseriesColumns(const std::string& path,
+                                                       const std::vector<std::string>& names) {
+  std::vector<std::vector<double>> out(names.size());
+  std::vector<int> want;  // per file column: index into names, or -1
+  size_t last_wanted = 0;
+  bool header = true;
+  ForEachCsvLine(path, [&](long line_no, const char* p, const char* end) {
+    if (header) {
+      header = false;
+      const std::vector<std::string> columns = SplitHeader(p, end);
+      want.assign(columns.size(), -1);
+      for (size_t i = 0; i < names.size(); ++i) {
+        for (size_t c = 0; c < columns.size(); ++c) {
+          if (columns[c] == names[i]) {
+            want[c] = static_cast<int>(i);
+            last_wanted = std::max(last_wanted, c + 1);
+          }
+        }
+      }
+      return;
+    }
+    const char* c = p;
+    for (size_t col = 0; col < last_wanted; ++col) {
+      if (c > end) throw std::runtime_error(fmt::format("{}:{}: short row", path, line_no));
+      if (want[col] < 0) {
+        const char* comma = static_cast<const char*>(std::memchr(c, ',', end - c));
+        c = comma ? comma + 1 : end + 1;
+        continue;
+      }
+      double v = 0.0;
+      c = ParseCell(c, end, &v, path, line_no, col);
+      out[want[col]].push_back(v);
+    }
+  });
+  return out;
 }
 
 }  // namespace hils::sim

@@ -69,4 +69,10 @@ struct Timeseries {
 };
 Timeseries ReadTimeseriesCsv(const std::string& path);
 
+/// Only the named columns of a timeseries.csv, in the order asked; a name the file lacks gives
+/// an empty vector (the caller decides whether that is an error). Throws on a short row or a
+/// cell that is not a number, with path:line.
+std::vector<std::vector<double>> ReadTimeseriesColumns(const std::string& path,
+                                                       const std::vector<std::string>& names);
+
 }  // namespace hils::sim

@@ -84,8 +84,6 @@ struct Data {
 
 Data LoadData(const std::string& path) {
   if (!fs::exists(path)) throw std::runtime_error(fmt::format("{}: missing", path));
-  const Timeseries ts = ReadTimeseriesCsv(path);
-  if (ts.rows.size() < 2) throw std::runtime_error(fmt::format("{}: fewer than 2 data rows", path));
   Data d;
   const std::pair<const char*, std::vector<double>*> cols[] = {
       {"t_s", &d.t_s},
@@ -96,25 +94,22 @@ Data LoadData(const std::string& path) {
       {"manifold_velocity_mps", &d.velocity_mps},
       {"target_depth_m", &d.target_m},
       {"rope_tension_kN", &d.tension_kN},
-      {"valve_cmd_pct", &d.valve_pct}};
-  for (const auto& [name, vec] : cols) {
-    const int c = ts.Column(name);
-    if (c < 0) throw std::runtime_error(fmt::format("{}: no column '{}'", path, name));
-    vec->reserve(ts.rows.size());
-    for (const auto& row : ts.rows) {
-      if (static_cast<size_t>(c) >= row.size())
-        throw std::runtime_error(fmt::format("{}: short row", path));
-      vec->push_back(row[c]);
+      {"valve_cmd_pct", &d.valve_pct},
+      {"fault", &d.fault}};  // optional: the last
+  std::vector<std::string> names;
+  for (const auto& c : cols) names.push_back(c.first);
+  std::vector<std::vector<double>> read = ReadTimeseriesColumns(path, names);
+  for (size_t i = 0; i < names.size(); ++i) {
+    const bool optional = i + 1 == names.size();
+    if (read[i].empty() && !optional) {
+      // Absent, or present with no data row: say which.
+      if (read[0].empty())
+        throw std::runtime_error(fmt::format("{}: fewer than 2 data rows", path));
+      throw std::runtime_error(fmt::format("{}: no column '{}'", path, names[i]));
     }
+    *cols[i].second = std::move(read[i]);
   }
-  if (const int c = ts.Column("fault"); c >= 0) {
-    d.fault.reserve(ts.rows.size());
-    for (const auto& row : ts.rows) {
-      if (static_cast<size_t>(c) >= row.size())
-        throw std::runtime_error(fmt::format("{}: short row", path));
-      d.fault.push_back(row[c]);
-    }
-  }
+  if (d.t_s.size() < 2) throw std::runtime_error(fmt::format("{}: fewer than 2 data rows", path));
   return d;
 }
 
