@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include <fmt/format.h>
@@ -13,9 +14,27 @@ void AddKpiSample(RunSummary* summary, const SignalFrame& truth) {
   const double e_v = At(truth, Signal::kManifoldVelocity) - At(truth, Signal::kLoweringSpeed);
   summary->depth_error_whole_m.Add(e_d);
   summary->velocity_error_whole_mps.Add(e_v);
-  if (At(truth, Signal::kSimTime) < summary->evaluation_start_s - 1e-9) return;
+  const double t = At(truth, Signal::kSimTime);
+  const auto status = static_cast<uint32_t>(At(truth, Signal::kPlantStatus));
+  if ((status & kStatusNumericFault) && std::isnan(summary->numeric_fault_t_s)) {
+    summary->numeric_fault_t_s = t;
+  }
+  if (t < summary->evaluation_start_s - 1e-9) return;
   summary->depth_error_m.Add(e_d);
   summary->velocity_error_mps.Add(e_v);
+  summary->rope.Add(At(truth, Signal::kRopeTension));
+}
+
+void RopeStats::Add(double tension_N) {
+  peak_N_ = n_ ? std::max(peak_N_, tension_N) : tension_N;
+  ++n_;
+  const bool slack = tension_N <= kRopeSlackTension_N;
+  if (slack && !slack_) ++slack_events_;
+  slack_ = slack;
+}
+
+double RopeStats::tension_peak_kN() const {
+  return n_ ? peak_N_ * 1e-3 : std::numeric_limits<double>::quiet_NaN();
 }
 
 void ErrorStats::Add(double e) {

@@ -7,6 +7,11 @@
 // transient; the headline, compared with the paper) and the whole record (every step from the
 // first, start transient included). Reduction of a controlled run against the same case
 // uncontrolled: 1 - peak_ctrl / peak_unctrl, over the same window.
+//
+// Rope, over the evaluation window too: the peak tension T [kN], and the slack events, each an
+// entry into slack, T <= kRopeSlackTension_N (the plant's own slack test, sim/rope/rope.h: a
+// slack rope pulls nothing). A window that opens on a slack rope counts that as one event.
+// Numeric faults: the plant time of the first step whose status has the numeric-fault bit.
 #pragma once
 
 #include <limits>
@@ -34,6 +39,23 @@ class ErrorStats {
   long n_ = 0;
 };
 
+/// A rope tension at or below this is slack, N.
+inline constexpr double kRopeSlackTension_N = 0.0;
+
+/// Streaming peak tension and count of entries into slack (T <= kRopeSlackTension_N).
+class RopeStats {
+ public:
+  void Add(double tension_N);
+  double tension_peak_kN() const;  ///< NaN with no sample
+  long slack_events() const { return slack_events_; }
+
+ private:
+  double peak_N_ = 0.0;
+  long n_ = 0;
+  long slack_events_ = 0;
+  bool slack_ = false;  // the last sample's state
+};
+
 /// One scripted fault of the run and the first reaction seen after its start (gateway runs).
 struct FaultReport {
   std::string kind;         // e.g. "sensor_freeze"
@@ -54,14 +76,16 @@ struct RunSummary {
   ErrorStats depth_error_whole_m;       // whole record, every plant step
   ErrorStats velocity_error_whole_mps;  // whole record
   bool lowering = false;                // cases 2-x: velocity error is the headline KPI
+  RopeStats rope;                       // evaluation window
+  double numeric_fault_t_s = std::numeric_limits<double>::quiet_NaN();  // first one; NaN: none
   std::map<std::string, double> extra;  // e.g. loop latency, late steps, warnings
   std::vector<FaultReport> faults;      // scripted faults (summary.json "faults", when any)
 };
 
 /// The one KPI accumulator, for the offline run and the gateway alike: called once per plant
 /// step with the plant's true signals; adds e_d and e_v to the whole-record statistics always,
-/// and to the evaluation-window statistics when sim_time >= evaluation_start_s (less 1 ns, so a
-/// window that starts on a step includes it).
+/// and to the evaluation-window statistics (errors and rope) when sim_time >= evaluation_start_s
+/// (less 1 ns, so a window that starts on a step includes it); notes the first numeric fault.
 void AddKpiSample(RunSummary* summary, const SignalFrame& truth);
 
 /// The paper's published figure for a case, where the paper gives one.

@@ -1,5 +1,7 @@
 #include "sim/results/recorder.h"
 
+#include <unistd.h>
+
 #include "config/loader/json.h"
 
 #include <cmath>
@@ -121,7 +123,11 @@ void WriteSummaryJson(const std::string& dir, const RunSummary& summary) {
     << JsonNumber(summary.velocity_error_whole_mps.peak()) << ",\n";
   o << "  \"velocity_error_rms_whole_mps\": " << JsonNumber(summary.velocity_error_whole_mps.rms())
     << ",\n";
-  o << "  \"whole_record_samples\": " << summary.depth_error_whole_m.count();
+  o << "  \"whole_record_samples\": " << summary.depth_error_whole_m.count() << ",\n";
+  // Rope over the evaluation window, and the first numeric fault (null: none).
+  o << "  \"rope_tension_peak_kN\": " << JsonNumber(summary.rope.tension_peak_kN()) << ",\n";
+  o << "  \"rope_slack_events\": " << summary.rope.slack_events() << ",\n";
+  o << "  \"numeric_fault_t_s\": " << JsonNumber(summary.numeric_fault_t_s);
   for (const auto& [k, v] : summary.extra) {
     o << ",\n  " << config::JsonQuote(k) << ": " << JsonNumber(v);
   }
@@ -143,13 +149,19 @@ void WriteSummaryJson(const std::string& dir, const RunSummary& summary) {
     o << "\n  ]";
   }
   o << "\n}\n";
-  const std::string tmp = dir + "/summary.json.tmp";
+  WriteFileAtomic(dir + "/summary.json", o.str());
+}
+
+void WriteFileAtomic(const std::string& path, const std::string& text) {
+  const std::string tmp = fmt::format("{}.{}.tmp", path, getpid());
   {
-    std::ofstream f(tmp);
+    std::ofstream f(tmp, std::ios::binary);
     if (!f) throw std::runtime_error(fmt::format("{}: cannot open for writing", tmp));
-    f << o.str();
+    f << text;
+    f.flush();
+    if (!f) throw std::runtime_error(fmt::format("{}: write failed", tmp));
   }
-  std::filesystem::rename(tmp, dir + "/summary.json");
+  std::filesystem::rename(tmp, path);
 }
 
 int Timeseries::Column(const std::string& name) const {

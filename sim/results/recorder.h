@@ -58,6 +58,10 @@ class TimeseriesWriter {
   bool fault_column_ = false;
 };
 
+/// Writes `text` to `path` atomically: a temporary beside it (named for this process, so two
+/// writers never share one), then rename. Throws std::runtime_error on I/O failure.
+void WriteFileAtomic(const std::string& path, const std::string& text);
+
 /// Writes DIR/summary.json (atomically: temp file then rename).
 void WriteSummaryJson(const std::string& dir, const RunSummary& summary);
 

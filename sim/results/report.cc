@@ -31,29 +31,6 @@ std::string ReadFile(const std::string& path) {
   return s.str();
 }
 
-std::string HtmlEscape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        o += "&amp;";
-        break;
-      case '<':
-        o += "&lt;";
-        break;
-      case '>':
-        o += "&gt;";
-        break;
-      case '"':
-        o += "&quot;";
-        break;
-      default:
-        o += c;
-    }
-  }
-  return o;
-}
-
 // `# key: value` lines of a timeseries.csv.
 std::vector<std::pair<std::string, std::string>> CsvMetadata(const std::string& path) {
   std::vector<std::pair<std::string, std::string>> out;
@@ -312,17 +289,6 @@ std::vector<double> Derivative(const std::vector<double>& t, const std::vector<d
   return o;
 }
 
-void WriteAtomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    if (!f) throw std::runtime_error(fmt::format("{}: cannot open for writing", tmp));
-    f << text;
-    if (!f) throw std::runtime_error(fmt::format("{}: write failed", tmp));
-  }
-  fs::rename(tmp, path);
-}
-
 std::string Fmt4(double v) { return std::isfinite(v) ? fmt::format("{:.4f}", v) : "-"; }
 
 double Num(const SummaryJson& s, const std::string& k) {
@@ -337,6 +303,40 @@ bool IsTimingKey(const std::string& k) {
 }
 
 }  // namespace
+
+std::string HtmlEscape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
+    }
+  }
+  return o;
+}
+
+std::string HtmlPageHead(const std::string& title) {
+  return fmt::format(
+      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>{}</title>\n"
+      "<style>body{{font-family:sans-serif;margin:2em;max-width:960px}}"
+      "table{{border-collapse:collapse;margin:1em 0}}td,th{{border:1px solid #bbb;padding:3px 8px}}"
+      "th{{background:#eee;text-align:left}}td.kpi{{text-align:right;font-family:monospace}}"
+      "figure{{margin:1em 0}}pre{{background:#f6f6f6;padding:1em;overflow:auto;font-size:12px}}"
+      "</style>\n</head><body>\n",
+      HtmlEscape(title));
+}
 
 SummaryJson ReadSummaryJson(const std::string& path) {
   if (!fs::exists(path)) throw std::runtime_error(fmt::format("{}: missing", path));
@@ -538,14 +538,7 @@ ReportFiles WriteReport(const std::string& dir) {
            {{"valve_cmd", "#ff7f0e", &d.t_s, d.valve_pct}}}});
 
   // HTML.
-  std::string h;
-  h += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n";
-  h += fmt::format("<title>AHC-HILS report: {}</title>\n", HtmlEscape(case_name));
-  h += "<style>body{font-family:sans-serif;margin:2em;max-width:960px}"
-       "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:3px 8px}"
-       "th{background:#eee;text-align:left}td.kpi{text-align:right;font-family:monospace}"
-       "figure{margin:1em 0}pre{background:#f6f6f6;padding:1em;overflow:auto;font-size:12px}"
-       "</style>\n</head><body>\n";
+  std::string h = HtmlPageHead("AHC-HILS report: " + case_name);
   h += fmt::format("<h1>AHC-HILS results: {}</h1>\n", HtmlEscape(case_name));
   h += fmt::format(
       "<p>Controller: <b>{}</b>; evaluation window t &ge; {} s; {} rows; "
@@ -580,6 +573,8 @@ ReportFiles WriteReport(const std::string& dir) {
   row("depth_error_rms_whole_m", "depth error RMS, whole record [m]", "-");
   row("velocity_error_peak_whole_mps", "velocity error peak, whole record [m/s]", "-");
   row("velocity_error_rms_whole_mps", "velocity error RMS, whole record [m/s]", "-");
+  row("rope_tension_peak_kN", "rope tension peak, " + window + " [kN]", "-");
+  row("rope_slack_events", "rope slack events (T &le; 0), " + window, "-");
   const std::string red_key = lowering ? "velocity_error_peak_mps" : "depth_error_peak_m";
   const std::string red_whole_key =
       lowering ? "velocity_error_peak_whole_mps" : "depth_error_peak_whole_m";
@@ -641,7 +636,9 @@ ReportFiles WriteReport(const std::string& dir) {
                                              "depth_error_rms_whole_m",
                                              "velocity_error_peak_whole_mps",
                                              "velocity_error_rms_whole_mps",
-                                             "whole_record_samples"};
+                                             "whole_record_samples",
+                                             "rope_tension_peak_kN",
+                                             "rope_slack_events"};
   std::string timing, other;
   for (const auto& [k, v] : sum.numbers) {
     if (std::find(standard.begin(), standard.end(), k) != standard.end()) continue;
@@ -680,7 +677,12 @@ ReportFiles WriteReport(const std::string& dir) {
     if (!sum.metadata.count(k))
       h += fmt::format("<tr><td>{}</td><td>{}</td></tr>\n", HtmlEscape(k), HtmlEscape(v));
   h += "</table>\n";
-  const std::string scen = meta("scenario_file");
+  // A relative scenario_file is the working directory's, else the results folder's (hils sweep
+  // writes each case's resolved scenario.yaml beside its results).
+  std::string scen = meta("scenario_file");
+  if (!scen.empty() && !fs::exists(scen) && fs::path(scen).is_relative() &&
+      fs::exists(fs::path(dir) / scen))
+    scen = (fs::path(dir) / scen).string();
   if (!scen.empty() && fs::exists(scen)) {
     // Resolved (docs/scenarios.md): an overlay's `base:` chain and every value the readers use,
     // so the page states the whole scenario; the file verbatim if it no longer loads.
@@ -700,12 +702,12 @@ ReportFiles WriteReport(const std::string& dir) {
 
   for (const auto& [name, panels] : figs) {
     const std::string p = dir + "/" + name;
-    WriteAtomic(p, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" +
-                       RenderFigure(panels, x_label, true, shade));
+    WriteFileAtomic(p, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" +
+                           RenderFigure(panels, x_label, true, shade));
     files.figure_paths.push_back(p);
   }
   files.html_path = dir + "/report.html";
-  WriteAtomic(files.html_path, h);
+  WriteFileAtomic(files.html_path, h);
   return files;
 }
 
@@ -791,7 +793,7 @@ std::string WriteIndex(const std::string& root) {
       "<th>paper reduction [%]</th></tr>\n" +
       rows + "</table>\n" + pairs + "</body></html>\n";
   const std::string path = root + "/index.html";
-  WriteAtomic(path, h);
+  WriteFileAtomic(path, h);
   return path;
 }
 

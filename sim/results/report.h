@@ -29,6 +29,11 @@ struct SummaryJson {
   std::vector<FaultReport> faults;  // "faults": [...], in index order (empty if absent)
 };
 
+/// `s` with & < > " escaped for HTML text and attributes.
+std::string HtmlEscape(const std::string& s);
+/// The report pages' opening: doctype, <head> with `title` and the one style sheet, <body>.
+std::string HtmlPageHead(const std::string& title);
+
 /// Parses a flat summary.json; throws std::runtime_error("path: message") on I/O or syntax error.
 SummaryJson ReadSummaryJson(const std::string& path);
 
