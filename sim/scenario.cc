@@ -10,7 +10,10 @@
 namespace hils::sim {
 
 Scenario LoadScenario(const std::string& path, ScenarioText* text) {
-  const config::Node root = config::Node::LoadFile(path);
+  return LoadScenario(config::Node::LoadFile(path), path, text);
+}
+
+Scenario LoadScenario(const config::Node& root, const std::string& path, ScenarioText* text) {
   Scenario s;
   s.file = path;
   s.name = root.String("name", std::filesystem::path(path).stem().string());

@@ -67,6 +67,10 @@ struct ScenarioText {
 /// Loads and validates a scenario file and its `base:` chain (config/loader/config_node.h);
 /// throws config::ConfigError ("file:line: key: message"). With `text`, also renders it.
 Scenario LoadScenario(const std::string& path, ScenarioText* text = nullptr);
+/// The same from a document already loaded (config::Node::LoadFileWithOverrides: `hils sweep`'s
+/// cases); `file` is what Scenario::file and the run's metadata name.
+Scenario LoadScenario(const config::Node& root, const std::string& file,
+                      ScenarioText* text = nullptr);
 
 /// What a run's metadata says about its instruments: "instruments" = "ideal", or "modelled on N
 /// channels" (noise, delay, sampling, bias, drift or dropouts on N measured signals; the MRU

@@ -125,7 +125,7 @@ void RefuseDuplicateKeys(const YAML::Node& n, const std::string& path, const std
 // Parses one file (or `text`) and, through its `base:`, the chain below it; `chain` holds the
 // canonical paths of the files that include this one.
 YAML::Node LoadTree(Document* doc, const std::string& path, const std::string* text,
-                    std::vector<std::string>* chain) {
+                    std::vector<std::string>* chain, bool inherit = true) {
   YAML::Node root;
   try {
     root = text ? YAML::Load(*text) : YAML::LoadFile(path);
@@ -140,7 +140,7 @@ YAML::Node LoadTree(Document* doc, const std::string& path, const std::string* t
   doc->files.push_back(path);
   const YAML::Node& croot = root;
   const YAML::Node b = croot["base"];
-  if (!b.IsDefined()) return root;
+  if (!inherit || !b.IsDefined()) return root;
   const int line = b.Mark().line + 1;
   if (!b.IsScalar() || b.Scalar().empty()) {
     throw ConfigError(fmt::format("{}:{}: base: expected a file name", path, line));
@@ -194,10 +194,91 @@ Node Node::LoadFile(const std::string& path) {
   return FromDocument(std::move(doc));
 }
 
+Node Node::LoadFileAsIs(const std::string& path) {
+  auto doc = std::make_shared<Document>();
+  std::vector<std::string> chain{Canonical(path)};
+  doc->merged = LoadTree(doc.get(), path, nullptr, &chain, false);
+  return FromDocument(std::move(doc));
+}
+
 Node Node::LoadString(const std::string& text, const std::string& name) {
   auto doc = std::make_shared<Document>();
   std::vector<std::string> chain{Canonical(name)};
   doc->merged = LoadTree(doc.get(), name, &text, &chain);
+  return FromDocument(std::move(doc));
+}
+
+namespace {
+
+// Records `n` (and everything under it) as written at file:line.
+void AddAt(Document* doc, const YAML::Node& n, const std::string& file, int line) {
+  doc->origins.push_back({n, file, line});
+  if (n.IsMap()) {
+    for (const auto& kv : n) {
+      AddAt(doc, kv.first, file, line);
+      AddAt(doc, kv.second, file, line);
+    }
+  } else if (n.IsSequence()) {
+    for (const auto& e : n) AddAt(doc, e, file, line);
+  }
+}
+
+}  // namespace
+
+Node Node::LoadFileWithOverrides(const std::string& path, const std::vector<Override>& overrides,
+                                 const std::string& overlay_file) {
+  auto doc = std::make_shared<Document>();
+  doc->files.push_back(overlay_file);
+  std::vector<std::string> chain{Canonical(overlay_file), Canonical(path)};
+  const YAML::Node base = LoadTree(doc.get(), path, nullptr, &chain);
+  YAML::Node over(YAML::NodeType::Map);
+  const int first_line = overrides.empty() ? 1 : overrides.front().line;
+  std::map<std::string, int> given;  // dotted key -> line
+  for (const Override& o : overrides) {
+    const auto [where, fresh] = given.emplace(o.key, o.line);
+    if (!fresh) {
+      throw ConfigError(fmt::format("{}:{}: {}: given twice (first on line {}); keep one", o.file,
+                                    o.line, o.key, where->second));
+    }
+    YAML::Node map = over;
+    size_t from = 0;
+    std::string prefix;
+    for (;;) {
+      const size_t dot = o.key.find('.', from);
+      const std::string part = o.key.substr(from, dot == std::string::npos ? dot : dot - from);
+      prefix += (prefix.empty() ? "" : ".") + part;
+      if (part.empty())
+        throw ConfigError(fmt::format("{}:{}: {}: empty key", o.file, o.line, o.key));
+      YAML::Node k, v;
+      const bool has = FindKey(map, part, &k, &v);
+      if (dot == std::string::npos) {
+        if (has) {
+          throw ConfigError(
+              fmt::format("{}:{}: {}: also given by another key's mapping", o.file, o.line, o.key));
+        }
+        const YAML::Node key(part), value = YAML::Clone(o.value);
+        AddAt(doc.get(), key, o.file, o.line);
+        AddAt(doc.get(), value, o.file, o.line);
+        map.force_insert(key, value);
+        break;
+      }
+      if (has && !v.IsMap()) {
+        throw ConfigError(fmt::format("{}:{}: {}: {} is given a value, not a mapping", o.file,
+                                      o.line, o.key, prefix));
+      }
+      if (!has) {
+        k = YAML::Node(part);
+        v = YAML::Node(YAML::NodeType::Map);
+        doc->origins.push_back({k, o.file, o.line});
+        doc->origins.push_back({v, o.file, o.line});
+        map.force_insert(k, v);
+      }
+      map.reset(v);
+      from = dot + 1;
+    }
+  }
+  doc->origins.push_back({over, overlay_file, first_line});
+  doc->merged = Merge(doc.get(), over, base, overlay_file, first_line, "");
   return FromDocument(std::move(doc));
 }
 

@@ -40,6 +40,16 @@ struct Fallback {
   std::string where;  ///< "file:line" of the mapping the key is missing from
 };
 
+/// A value set over a file by code (`hils sweep`): `key` is a dotted path ("sea.hs_m"), `value`
+/// what the file would hold there, and file:line where it was written (the sweep spec), so an
+/// error about it names that place.
+struct Override {
+  std::string key;
+  YAML::Node value;
+  std::string file;
+  int line = 0;
+};
+
 struct Document;  // state shared by every Node of one loaded file and its bases
 
 /// A YAML mapping (or list element) with its file, line and dotted key path.
@@ -47,9 +57,16 @@ class Node {
  public:
   /// Parses `path` and its `base:` chain; a syntax error or a non-mapping root is a ConfigError.
   static Node LoadFile(const std::string& path);
+  /// Parses `path` alone: `base` is a key like any other (a sweep spec names its scenario so).
+  static Node LoadFileAsIs(const std::string& path);
   /// Parses YAML text (tests); `name` stands in for the file name in errors, and a `base:` is
   /// taken relative to its folder.
   static Node LoadString(const std::string& text, const std::string& name = "<string>");
+  /// Parses `path` and its `base:` chain and merges `overrides` onto it as an overlay written in
+  /// `overlay_file` (the `base:` rules: mappings merge, scalars and lists replace); files() then
+  /// starts with `overlay_file`. Two overrides of one key are a ConfigError at the second.
+  static Node LoadFileWithOverrides(const std::string& path, const std::vector<Override>& overrides,
+                                    const std::string& overlay_file);
 
   bool Has(const std::string& key) const;
 
