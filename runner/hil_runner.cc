@@ -180,17 +180,28 @@ CaseResult RunSoftplc(const sim::Scenario& sc, const HilOptions& a) {
     gw.Run();  // returns at duration_s of plant time (or Stop())
     stop = true;
   });
+  // The caller's stop (Ctrl-C) ends the gateway's loop, which ends the soft-PLC's.
+  std::thread watch;
+  if (a.stop) {
+    watch = std::thread([&] {
+      while (!stop && !*a.stop) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      if (*a.stop) gw.Stop();
+    });
+  }
+  const auto join = [&] {
+    gw.Stop();
+    gt.join();
+    if (watch.joinable()) watch.join();
+  };
   CaseResult r;
   try {
     WriteMode(go.map, gw.port(), *mode);
     r.plc = plc.Run(stop);
   } catch (...) {
-    gw.Stop();
-    gt.join();
+    join();
     throw;
   }
-  gw.Stop();
-  gt.join();
+  join();
   r.wall_s = Seconds(t0);
   if (a.log) {
     // A start value the program overwrote: an input its call wires (the S7 program's lead).
@@ -210,6 +221,7 @@ CaseResult RunSoftplc(const sim::Scenario& sc, const HilOptions& a) {
   r.mode = a.mode;
   r.out_dir = a.out_dir;
   r.summary = gw.summary();
+  if (a.stop && *a.stop) r.summary.metadata["interrupted"] = "true";
   if (!a.out_dir.empty()) {
     std::ofstream(a.out_dir + "/softplc.json") << r.plc->ToJson() << "\n";
     // The program's variables at the end, as `--state-json`: the law's parameters in effect,
@@ -220,11 +232,12 @@ CaseResult RunSoftplc(const sim::Scenario& sc, const HilOptions& a) {
 }
 
 CaseResult RunOfflineCase(const sim::Scenario& sc, Controller c, std::optional<double> duration_s,
-                          const std::string& out_dir) {
+                          const std::string& out_dir, const std::atomic<bool>* stop = nullptr) {
   sim::OfflineRunOptions o;
   o.controller = ControllerName(c);
   o.duration_s = duration_s;
   o.out_dir = out_dir;
+  o.stop = stop;
   const auto t0 = std::chrono::steady_clock::now();
   CaseResult r;
   r.summary = sim::RunOffline(sc, o);
@@ -277,7 +290,7 @@ CaseResult RunCase(const sim::Scenario& sc, const HilOptions& options) {
   if (options.controller == Controller::kSoftplc || options.controller == Controller::kS7) {
     return RunSoftplc(sc, options);
   }
-  return RunOfflineCase(sc, options.controller, options.duration_s, options.out_dir);
+  return RunOfflineCase(sc, options.controller, options.duration_s, options.out_dir, options.stop);
 }
 
 CaseResult RunUncontrolled(const sim::Scenario& sc, std::optional<double> duration_s,

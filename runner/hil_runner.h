@@ -12,6 +12,7 @@
 // from the file), so a reduction compares two KPIs of the one accumulator (sim/results/kpi.h).
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <optional>
 #include <string>
@@ -51,6 +52,9 @@ struct HilOptions {
   // them); null = silent.
   std::function<void(const std::string&)> log;
   std::function<void(uint16_t http_port)> on_http;  // told the web view's port once bound
+  // Set (Ctrl-C) to end the run early with what ran; the summary's metadata then says
+  // "interrupted". Null: the run goes to its duration.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 struct CaseResult {
