@@ -41,6 +41,7 @@ add_subdirectory(sim)
 add_subdirectory(gateway)
 add_subdirectory(plc_emulator)
 add_subdirectory(runner)
+add_subdirectory(sweep)
 add_subdirectory(apps)
 add_subdirectory(web web-cmake)  # binary dir != build/web, which vite empties
 

@@ -17,6 +17,7 @@ void AddSoftplcCommand(CLI::App& app);   // cmd_softplc.cc  (issue 4)
 void AddRunCommand(CLI::App& app);       // cmd_run.cc      (issue 4)
 void AddReportCommand(CLI::App& app);    // cmd_report.cc   (issue 5)
 void AddScenarioCommand(CLI::App& app);  // cmd_scenario.cc (issue 12)
+void AddSweepCommand(CLI::App& app);     // cmd_sweep.cc    (issue 15)
 
 /// The built web front end: the build's web/ output (HILS_WEB_ROOT), else build/web in the tree.
 std::string DefaultWebRoot();

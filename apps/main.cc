@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   hils::apps::AddRunCommand(app);
   hils::apps::AddReportCommand(app);
   hils::apps::AddScenarioCommand(app);
+  hils::apps::AddSweepCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
