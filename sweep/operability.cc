@@ -71,7 +71,7 @@ std::vector<std::string> MissedCriteria(const Criteria& c, const CaseKpis& k) {
     if (!std::isfinite(value)) {
       out.push_back(fmt::format("{}: {} not evaluated", name, kpi));
     } else if (value > *max) {
-      out.push_back(fmt::format("{}: {} {:.4g} > {:g}", name, kpi, value, *max));
+      out.push_back(fmt::format("{}: {} {:.6g} > {:g}", name, kpi, value, *max));
     }
   };
   bound("depth_error_peak_m", k.depth_error_peak_m, c.depth_error_peak_m, "depth_error_peak_m");

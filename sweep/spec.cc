@@ -79,8 +79,10 @@ std::string ResolveBase(const config::Node& root) {
   std::string names;
   for (const fs::path& t : tried) {
     std::error_code ec;
-    if (fs::is_regular_file(t, ec)) return fs::weakly_canonical(fs::absolute(t)).string();
-    names += (names.empty() ? "" : ", ") + t.lexically_normal().string();
+    const fs::path a = fs::absolute(t).lexically_normal();
+    if (fs::is_regular_file(a, ec)) return fs::weakly_canonical(a).string();
+    if (names.find(a.string()) == std::string::npos)
+      names += (names.empty() ? "" : ", ") + a.string();
   }
   root.Fail("base", fmt::format("cannot open scenario \"{}\" (tried {})", written, names));
 }
@@ -97,6 +99,7 @@ SweepSpec LoadSweepSpec(const std::string& path) {
   const config::Node root = config::Node::LoadFileAsIs(path);
   SweepSpec s;
   s.file = fs::weakly_canonical(fs::absolute(path)).string();
+  s.written = path;
   s.base = ResolveBase(root);
   s.controller = root.Choice("controller", {"softplc", "reference", "none", "s7"});
   s.duration_s = root.Number("duration_s", 1e-3, 1e6);
@@ -174,16 +177,17 @@ std::vector<SweepCase> ExpandGrid(const SweepSpec& spec) {
 }
 
 sim::Scenario CaseScenario(const SweepSpec& spec, const SweepCase& c, sim::ScenarioText* text) {
+  const std::string& f = spec.written.empty() ? spec.file : spec.written;
   std::vector<config::Override> o;
-  o.push_back({"name", YAML::Node(fs::path(spec.file).stem().string() + "_" + c.id), spec.file, 1});
-  o.push_back({"duration_s", YAML::Node(fmt::format("{}", spec.duration_s)), spec.file,
-               spec.duration_line});
-  for (const auto& [key, v] : spec.set) o.push_back({key, v.yaml, spec.file, v.line});
+  o.push_back({"name", YAML::Node(fs::path(spec.file).stem().string() + "_" + c.id), f, 1});
+  o.push_back(
+      {"duration_s", YAML::Node(fmt::format("{}", spec.duration_s)), f, spec.duration_line});
+  for (const auto& [key, v] : spec.set) o.push_back({key, v.yaml, f, v.line});
   for (size_t k = 0; k < spec.vary.size(); ++k) {
     const SpecValue& v = spec.vary[k].values[c.choice[k]];
-    o.push_back({spec.vary[k].key, v.yaml, spec.file, v.line});
+    o.push_back({spec.vary[k].key, v.yaml, f, v.line});
   }
-  const config::Node root = config::Node::LoadFileWithOverrides(spec.base, o, spec.file);
+  const config::Node root = config::Node::LoadFileWithOverrides(spec.base, o, f);
   // The case's scenario file: its resolved copy beside its results (RunSweepCase writes it), so
   // a case's metadata names the same file wherever the sweep folder is.
   return sim::LoadScenario(root, "scenario.yaml", text);

@@ -56,6 +56,7 @@ const std::vector<std::string>& CriterionKeys();
 
 struct SweepSpec {
   std::string file;        ///< the spec, absolute
+  std::string written;     ///< the spec's path as given (what its errors name)
   std::string base;        ///< the base scenario, absolute
   std::string controller;  ///< softplc | reference | none | s7
   double duration_s = 0.0;

@@ -134,7 +134,7 @@ std::string HeatMap(const Layout& l, const Panel& p, const std::string& kpi,
   std::sort(ys.begin(), ys.end(), [](const std::string& a, const std::string& b) {
     return Number(a) > Number(b);  // highest at the top
   });
-  const double cw = 78, ch = 40, left = 90, top = 30, bottom = 45;
+  const double cw = 64, ch = 40, left = 70, top = 30, bottom = 45;
   const double w = left + cw * xs.size() + 20, h = top + ch * ys.size() + bottom;
   std::string o = fmt::format(
       "<svg width=\"{0:.0f}\" height=\"{1:.0f}\" viewBox=\"0 0 {0:.0f} {1:.0f}\" "
@@ -185,7 +185,7 @@ std::string HeatMap(const Layout& l, const Panel& p, const std::string& kpi,
     if (has) {
       o += fmt::format(
           "<text x=\"{:.1f}\" y=\"{:.1f}\" class=\"v\" text-anchor=\"middle\">{}</text>"
-          "<text x=\"{:.1f}\" y=\"{:.1f}\" class=\"m\" text-anchor=\"middle\">mean {}</text>\n",
+          "<text x=\"{:.1f}\" y=\"{:.1f}\" class=\"m\" text-anchor=\"middle\">&#956; {}</text>\n",
           x + cw / 2 - 6, y + 17, Short(it->second.max), x + cw / 2 - 6, y + 32,
           Short(it->second.mean));
     } else {
@@ -324,6 +324,7 @@ std::string WriteOperabilityReport(const Plan& plan, const std::string& kpi) {
     bound = 0.5;  // one event is over the line
 
   std::string h = sim::HtmlPageHead("AHC-HILS operability: " + plan.spec);
+  h += "<style>body{max-width:1200px}</style>\n";  // heat maps side by side
   h += "<h1>AHC-HILS operability sweep</h1>\n";
   h += fmt::format(
       "<p>Spec <code>{}</code>, base scenario <code>{}</code>, controller <b>{}</b>, {:g} s per "
@@ -368,7 +369,8 @@ std::string WriteOperabilityReport(const Plan& plan, const std::string& kpi) {
 
   // Heat maps.
   h += fmt::format(
-      "<h2>{} by {} and {}</h2>\n<p>Each cell: the maximum across seeds (bold) and the mean; "
+      "<h2>{} by {} and {}</h2>\n<p>Each cell: the maximum across seeds (bold) and the mean "
+      "(&#956;); "
       "{}; &#10003; operable, &#10007; not operable, ? unknown; the thick line tops each "
       "column's limiting cell (dashed: unknown above).</p>\n",
       sim::HtmlEscape(kpi), sim::HtmlEscape(layout.y_key),
@@ -376,8 +378,10 @@ std::string WriteOperabilityReport(const Plan& plan, const std::string& kpi) {
       bound
           ? fmt::format("colour: green 0, yellow at the criterion ({:g}), red at twice it", *bound)
           : std::string("colour: green at the lowest, red at the highest"));
+  h += "<div style=\"display:flex;flex-wrap:wrap;gap:1em\">\n";
   for (const Panel& p : panels)
     h += "<figure>\n" + HeatMap(layout, p, kpi, bound, lo, hi) + "</figure>\n";
+  h += "</div>\n";
 
   // Sea states.
   h += "<h2>Sea states</h2>\n<table id=\"sea_states\">\n<tr>";
