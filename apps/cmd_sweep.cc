@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
 #include <thread>
 
 #include <fmt/format.h>
@@ -138,7 +139,15 @@ int RunSweep(const SweepArgs& a) {
     o.tasks = a.jobs > 0 ? std::min<int>(a.jobs, static_cast<int>(cases.size()))
                          : static_cast<int>(cases.size());
     o.partition = a.partition;
-    const std::string id = sweep::SubmitSlurm(o);
+    std::string id;
+    try {
+      id = sweep::SubmitSlurm(o);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(fmt::format(
+          "{}\n  the plan is written: `hils sweep {} --out {} --engine slurm --resume` submits it "
+          "again",
+          e.what(), a.spec, a.out));
+    }
     std::printf("hils sweep: %zu cases in %d array tasks: slurm job %s\n  hils sweep status %s\n",
                 cases.size(), o.tasks, id.c_str(), a.out.c_str());
     return 0;
