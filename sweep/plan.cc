@@ -2,9 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -17,19 +15,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string ReadText(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error(fmt::format("{}: cannot open", path));
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
 std::string Num(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "null"; }
 
 config::JsonValue ParseFile(const std::string& path) {
   std::string error;
-  const auto doc = config::ParseJson(ReadText(path), &error);
+  const auto doc = config::ParseJson(sim::ReadTextFile(path), &error);
   if (!doc) throw std::runtime_error(fmt::format("{}: {}", path, error));
   if (!doc->is_object()) throw std::runtime_error(fmt::format("{}: not a JSON object", path));
   return *doc;
@@ -138,7 +128,7 @@ Sweep OpenSweep(const std::string& dir) {
   Sweep s;
   s.spec = LoadSweepSpec(plan.spec);
   s.cases = ExpandGrid(s.spec);
-  if (PlanJson(s.spec, s.cases) != ReadText(dir + "/plan.json")) {
+  if (PlanJson(s.spec, s.cases) != sim::ReadTextFile(dir + "/plan.json")) {
     throw std::runtime_error(fmt::format(
         "{}/plan.json: {} (or its base) has changed since this plan was written; finish the sweep "
         "with the spec it was planned from, or start another with --out",

@@ -152,6 +152,14 @@ void WriteSummaryJson(const std::string& dir, const RunSummary& summary) {
   WriteFileAtomic(dir + "/summary.json", o.str());
 }
 
+std::string ReadTextFile(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error(fmt::format("{}: cannot open", path));
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
 void WriteFileAtomic(const std::string& path, const std::string& text) {
   const std::string tmp = fmt::format("{}.{}.tmp", path, getpid());
   {

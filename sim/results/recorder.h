@@ -62,6 +62,9 @@ class TimeseriesWriter {
 /// writers never share one), then rename. Throws std::runtime_error on I/O failure.
 void WriteFileAtomic(const std::string& path, const std::string& text);
 
+/// The whole of a file; throws std::runtime_error("path: cannot open").
+std::string ReadTextFile(const std::string& path);
+
 /// Writes DIR/summary.json (atomically: temp file then rename).
 void WriteSummaryJson(const std::string& dir, const RunSummary& summary);
 

@@ -23,14 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error(fmt::format("{}: cannot open", path));
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
 // `# key: value` lines of a timeseries.csv.
 std::vector<std::pair<std::string, std::string>> CsvMetadata(const std::string& path) {
   std::vector<std::pair<std::string, std::string>> out;
@@ -341,7 +333,7 @@ std::string HtmlPageHead(const std::string& title) {
 SummaryJson ReadSummaryJson(const std::string& path) {
   if (!fs::exists(path)) throw std::runtime_error(fmt::format("{}: missing", path));
   std::string error;
-  const std::optional<config::JsonValue> doc = config::ParseJson(ReadFile(path), &error);
+  const std::optional<config::JsonValue> doc = config::ParseJson(ReadTextFile(path), &error);
   if (!doc) throw std::runtime_error(fmt::format("{}: {}", path, error));
   if (!doc->is_object()) throw std::runtime_error(fmt::format("{}: not a JSON object", path));
   // Scalars as text: strings as they are, the rest as JSON spells them.
@@ -692,7 +684,7 @@ ReportFiles WriteReport(const std::string& dir) {
       LoadScenario(scen, &st);
       text = st.resolved;
     } catch (const std::exception&) {
-      text = ReadFile(scen);
+      text = ReadTextFile(scen);
       how = "verbatim: it does not load now";
     }
     h += fmt::format("<h2>Scenario parameters ({}, {})</h2>\n<pre id=\"scenario\">{}</pre>\n",
