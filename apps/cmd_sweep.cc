@@ -58,6 +58,12 @@ class Progress {
  public:
   Progress() : tty_(isatty(STDERR_FILENO)), t0_(std::chrono::steady_clock::now()) {}
 
+  /// Ends a bar left open by a stop.
+  void Finish() {
+    if (open_) std::fprintf(stderr, "\n");
+    open_ = false;
+  }
+
   void Case(const sweep::SweepCase& c, const sweep::CaseStatus& st, size_t ended, size_t total) {
     if (st.state == sweep::CaseState::kFailed) ++failed_;
     const double elapsed =
@@ -71,7 +77,8 @@ class Progress {
       std::fprintf(stderr, "\r\033[K[%s%s] %zu/%zu, %zu failed, elapsed %s, ETA %s",
                    std::string(fill, '#').c_str(), std::string(kWidth - fill, '.').c_str(), ended,
                    total, failed_, Duration(elapsed).c_str(), Duration(eta).c_str());
-      if (ended == total) std::fprintf(stderr, "\n");
+      open_ = ended < total;
+      if (!open_) std::fprintf(stderr, "\n");
     } else {
       std::fprintf(stderr, "hils sweep: [%zu/%zu] %s %s in %.1f s%s; elapsed %s, ETA %s\n", ended,
                    total, c.id.c_str(), sweep::StateName(st.state).c_str(), st.wall_s,
@@ -85,6 +92,7 @@ class Progress {
   bool tty_;
   std::chrono::steady_clock::time_point t0_;
   size_t failed_ = 0;
+  bool open_ = false;  // a bar drawn without its newline
 };
 
 void InstallSignals() {
@@ -166,6 +174,7 @@ int RunSweep(const SweepArgs& a) {
   o.on_case = [&](const sweep::SweepCase& c, const sweep::CaseStatus& st, size_t ended,
                   size_t total) { progress.Case(c, st, ended, total); };
   const sweep::StateCounts n = sweep::RunLocal(spec, o);
+  progress.Finish();
   const std::string html = sweep::WriteOperabilityReport(sweep::ReadPlan(a.out), a.kpi);
   std::printf("hils sweep: %zu done, %zu failed, %zu not run\n  %s/sweep.csv\n  %s\n", n.done,
               n.failed, n.missing + n.running, a.out.c_str(), html.c_str());
@@ -214,6 +223,8 @@ void AddSweepCommand(CLI::App& app) {
   exec->add_option("dir", a->dir, "sweep folder")->required();
   exec->add_option("--task", a->task, "K, this task")->required()->check(CLI::NonNegativeNumber);
   exec->add_option("--tasks", a->tasks, "N, the tasks")->required()->check(CLI::PositiveNumber);
+  exec->add_option("-j,--jobs", a->jobs, "cases at a time in this task (default 1)")
+      ->check(CLI::Range(1, 256));
   exec->callback([a] {
     if (a->task >= a->tasks) throw CLI::ValidationError("--task", "must be below --tasks");
     InstallSignals();

@@ -178,14 +178,17 @@ std::vector<SweepCase> ExpandGrid(const SweepSpec& spec) {
 
 sim::Scenario CaseScenario(const SweepSpec& spec, const SweepCase& c, sim::ScenarioText* text) {
   const std::string& f = spec.written.empty() ? spec.file : spec.written;
+  // Each value parsed afresh from its text: cases load in parallel, and yaml-cpp nodes shared
+  // between threads are not safe to read.
+  const auto fresh = [](const SpecValue& v) { return YAML::Load(v.text); };
   std::vector<config::Override> o;
   o.push_back({"name", YAML::Node(fs::path(spec.file).stem().string() + "_" + c.id), f, 1});
   o.push_back(
       {"duration_s", YAML::Node(fmt::format("{}", spec.duration_s)), f, spec.duration_line});
-  for (const auto& [key, v] : spec.set) o.push_back({key, v.yaml, f, v.line});
+  for (const auto& [key, v] : spec.set) o.push_back({key, fresh(v), f, v.line});
   for (size_t k = 0; k < spec.vary.size(); ++k) {
     const SpecValue& v = spec.vary[k].values[c.choice[k]];
-    o.push_back({spec.vary[k].key, v.yaml, f, v.line});
+    o.push_back({spec.vary[k].key, fresh(v), f, v.line});
   }
   const config::Node root = config::Node::LoadFileWithOverrides(spec.base, o, f);
   // The case's scenario file: its resolved copy beside its results (RunSweepCase writes it), so

@@ -30,7 +30,7 @@ namespace hils::sweep {
 /// One value of a vary list or set:, as written.
 struct SpecValue {
   YAML::Node yaml;   ///< the node as written (a scalar, or a list for a list-valued key)
-  std::string text;  ///< its YAML text, e.g. "1.0" or "[1, 2]"
+  std::string text;  ///< its YAML text, e.g. "1.0" or "[1, 2]" (what a case is given, parsed)
   std::string json;  ///< its JSON rendering: a number, true/false, a string or an array
   int line = 0;      ///< line in the spec
 };

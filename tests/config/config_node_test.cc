@@ -246,5 +246,37 @@ TEST(ConfigNodeBaseTest, PathIsTakenFromTheFileThatWroteIt) {
             d + "/hull/data/fpso");
 }
 
+TEST(ConfigNodeOverrideTest, OverridesMergeAsAnOverlayEachAtItsOwnLine) {
+  const std::string d = ::testing::TempDir() + "/config_node_override";
+  std::filesystem::create_directories(d);
+  std::ofstream(d + "/base.yaml") << "a: 1\nsea:\n  hs_m: 1.0\n  tp_s: 10\nlist: [1, 2]\n";
+  const std::vector<Override> o = {{"sea.hs_m", YAML::Node("2.5"), "spec.yaml", 7},
+                                   {"list", YAML::Load("[3]"), "spec.yaml", 8},
+                                   {"b.c", YAML::Node("x"), "spec.yaml", 9}};
+  const Node n = Node::LoadFileWithOverrides(d + "/base.yaml", o, "spec.yaml");
+  EXPECT_EQ(n.files().front(), "spec.yaml");
+  EXPECT_EQ(n.Integer("a", 0, 9), 1);
+  const Node sea = n.Child("sea");
+  EXPECT_EQ(sea.Number("hs_m", 0, 9), 2.5);
+  EXPECT_EQ(sea.Number("tp_s", 0, 99), 10.0);  // the base's, beside the override
+  EXPECT_EQ(n.Numbers("list", 0, 9), std::vector<double>{3.0});
+  EXPECT_EQ(ErrorOf([&] { sea.Number("hs_m", 0, 2); }),
+            "spec.yaml:7: sea.hs_m: 2.5 is out of range [0, 2]");
+  EXPECT_EQ(ErrorOf([&] { n.Finish(); }), "spec.yaml:9: b: unknown key");
+  const std::vector<Override> twice = {{"sea.hs_m", YAML::Node("1"), "spec.yaml", 3},
+                                       {"sea.hs_m", YAML::Node("2"), "spec.yaml", 5}};
+  EXPECT_EQ(ErrorOf([&] { Node::LoadFileWithOverrides(d + "/base.yaml", twice, "spec.yaml"); }),
+            "spec.yaml:5: sea.hs_m: given twice (first on line 3); keep one");
+}
+
+TEST(ConfigNodeOverrideTest, LoadFileAsIsKeepsBaseAsAPlainKey) {
+  const std::string d = ::testing::TempDir() + "/config_node_as_is";
+  std::filesystem::create_directories(d);
+  std::ofstream(d + "/spec.yaml") << "base: nowhere.yaml\nx: 1\n";
+  const Node n = Node::LoadFileAsIs(d + "/spec.yaml");
+  EXPECT_EQ(n.String("base"), "nowhere.yaml");
+  EXPECT_EQ(n.files().size(), 1u);
+}
+
 }  // namespace
 }  // namespace hils::config
