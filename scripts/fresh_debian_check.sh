@@ -76,6 +76,15 @@ for m in proc sys dev dev/pts; do
   mount --bind "/$m" "$root/$m"
   mounted+=("$root/$m")
 done
+# slurmd (22.05) sets up its cgroup plugin even with proctrack/linuxproc and fails on an empty
+# /sys/fs/cgroup, so the local Slurm test (scripts/slurm_local.sh) needs the cgroup tree too:
+# recursively (cgroup v1 is one mount per controller), and rslave so that unmounting it here
+# never propagates to the machine's own.
+if mountpoint -q /sys/fs/cgroup; then
+  mount --rbind /sys/fs/cgroup "$root/sys/fs/cgroup"
+  mount --make-rslave "$root/sys/fs/cgroup"
+  mounted+=("$root/sys/fs/cgroup")
+fi
 
 mkdir -p "$root/work"
 git clone -q --no-local "$repo" "$root/work/ahc-hils"

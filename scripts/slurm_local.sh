@@ -69,7 +69,7 @@ write_config() {
   mkdir -p "$dir"
   chmod 0700 "$dir"
   mkdir -p "$dir/munge" "$dir/state" "$dir/spool" "$dir/log" "$dir/run" "$dir/tmp"
-  chmod 0700 "$dir/munge"
+  chmod 0755 "$dir/munge"   # munged wants its socket's directory searchable by all
   if [[ ! -s $dir/munge/munge.key ]]; then
     (umask 077 && head -c 1024 /dev/urandom >"$dir/munge/munge.key")
   fi
@@ -87,7 +87,7 @@ write_config() {
   cat >"$conf" <<EOF
 # Written by scripts/slurm_local.sh: a single-node Slurm on localhost, all state in $dir.
 ClusterName=hils
-SlurmctldHost=localhost
+SlurmctldHost=localhost(127.0.0.1)
 SlurmctldPort=$ctld_port
 SlurmdPort=$slurmd_port
 SlurmUser=$user
@@ -123,6 +123,12 @@ MinJobAge=10
 NodeName=localhost NodeAddr=127.0.0.1 $hw State=UNKNOWN
 PartitionName=hils Nodes=localhost Default=YES MaxTime=INFINITE State=UP
 EOF
+}
+
+# slurmd 22.05 initialises its cgroup plugin even with proctrack/linuxproc and task/none.
+cgroup_hint() {
+  grep -q 'cgroup' "$1" 2>/dev/null || return 0
+  printf '\n(slurmd needs the cgroup filesystem mounted on /sys/fs/cgroup, even with no cgroup\n plugins configured; in a chroot: mount --rbind /sys/fs/cgroup ROOT/sys/fs/cgroup)'
 }
 
 conf_line() { echo "SLURM_CONF=$conf"; }
@@ -174,7 +180,7 @@ start() {
     for pid in munged:munge/munged.pid slurmctld:run/slurmctld.pid slurmd:run/slurmd.pid; do
       running_pid "${pid%%:*}" "$dir/${pid#*:}" >/dev/null ||
         die "${pid%%:*} exited while starting; see $dir/log/${pid%%:*}.log:
-$(tail -5 "$dir/log/${pid%%:*}.log" 2>/dev/null)"
+$(tail -5 "$dir/log/${pid%%:*}.log" 2>/dev/null)$(cgroup_hint "$dir/log/${pid%%:*}.log")"
     done
     if ((SECONDS - t0 >= timeout_s)); then
       die "node localhost not idle after ${timeout_s} s (state '${state:-no answer}'); see $dir/log/slurmctld.log and $dir/log/slurmd.log:
@@ -191,44 +197,37 @@ $(tail -5 "$dir/log/slurmd.log" 2>/dev/null)"
 # step daemon of a job, or a daemon whose pid file is gone), every descendant of those, and any
 # process whose environment names this cluster's SLURM_CONF (a job's orphans).
 strays() {
-  local p pid link comm roots=() self=$$ ancestors="" q=$$ stat
+  local pid link roots=() ancestors=" " q=$$ stat
   # This script and its callers are never strays (a caller may be a job itself).
   while [[ $q =~ ^[0-9]+$ && $q != 0 ]]; do
-    ancestors+=" $q"
+    ancestors+="$q "
     { stat=$(<"/proc/$q/stat"); } 2>/dev/null || break
     read -r _ q _ <<<"${stat##*) }"
   done
-  for p in /proc/[0-9]*; do
-    pid=${p#/proc/}
-    [[ $pid == "$self" ]] && continue
-    { comm=$(<"$p/comm"); } 2>/dev/null || continue
-    case "$comm" in
-      slurmstepd|slurmd|slurmctld|munged)
-        for link in "$p"/fd/* "$p/cwd"; do
-          [[ $(readlink "$link" 2>/dev/null) == "$dir"/* ]] && { roots+=("$pid"); break; }
-        done ;;
-      *)
-        [[ " $ancestors " == *" $pid "* ]] && continue
-        grep -qzxF "SLURM_CONF=$conf" "$p/environ" 2>/dev/null &&
-          grep -qz '^SLURM_JOB_ID=' "$p/environ" 2>/dev/null && roots+=("$pid") ;;
-    esac
-  done
+  # One pass each over /proc (a few processes, not one per process: the machine may run many).
+  while IFS=: read -r path _; do
+    pid=${path#/proc/}; pid=${pid%%/*}
+    for link in /proc/"$pid"/fd/* /proc/"$pid"/cwd; do
+      [[ $(readlink "$link" 2>/dev/null) == "$dir"/* ]] && { roots+=("$pid"); break; }
+    done
+  done < <(grep -HxE 'slurmstepd|slurmd|slurmctld|munged' /proc/[0-9]*/comm 2>/dev/null || true)
+  while read -r path; do
+    pid=${path#/proc/}; pid=${pid%%/*}
+    [[ $ancestors == *" $pid "* ]] && continue
+    grep -qz '^SLURM_JOB_ID=' "$path" 2>/dev/null && roots+=("$pid")
+  done < <(grep -lzxF "SLURM_CONF=$conf" /proc/[0-9]*/environ 2>/dev/null || true)
   ((${#roots[@]})) || return 0
-  # pid ppid of every process; the roots and their descendants, roots first.
-  awk -v roots="${roots[*]}" '
-    { parent[$1] = $2; order[NR] = $1 }
+  # The roots and their descendants, from every process's "pid (comm) state ppid ...".
+  cat /proc/[0-9]*/stat 2>/dev/null | awk -v roots="${roots[*]}" -v anc="$ancestors" '
+    { rest = $0; sub(/.*\) /, "", rest); split(rest, f, " "); parent[$1] = f[2]; order[NR] = $1 }
     END {
       n = split(roots, r, " "); for (i = 1; i <= n; i++) keep[r[i]] = 1
       do { added = 0
         for (i = 1; i <= NR; i++) { q = order[i]
           if (!(q in keep) && (parent[q] in keep)) { keep[q] = 1; added = 1 } }
       } while (added)
-      for (q in keep) print q
-    }' < <(for p in /proc/[0-9]*; do
-             { stat=$(<"$p/stat"); } 2>/dev/null || continue
-             read -r _ q _ <<<"${stat##*) }"
-             echo "${p#/proc/} $q"
-           done) | grep -vxF -f <(tr ' ' '\n' <<<"$ancestors" | grep .) || true
+      for (q in keep) if (index(anc, " " q " ") == 0) print q
+    }'
 }
 
 kill_and_wait() {  # grace_s pids...: TERM, then KILL after grace_s
