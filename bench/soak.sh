@@ -12,9 +12,10 @@
 #   --quiet-minutes Q   the quiet baseline run (default: M, at most 3)
 #   --rss-mb R          the bound on RSS growth after the warm-up, per process (default 1)
 #   --p99-factor F      soak loop-latency p99 <= F x the quiet run's (default 2)
+#   --p99-floor-ms D    ... or <= the quiet run's + D ms, whichever is larger (default 0)
 #   --out DIR           results (default results/soak/<UTC time>)
 #   --scenario F        default config/scenarios/case_1-3.yaml
-#   --build DIR         where apps/hils is (default build)
+#   --build DIR         where bin/hils is (default build)
 #
 # Samples every 10 s (RSS, open descriptors, CPU of the gateway and the soft-PLC) into
 # DIR/samples.csv. Checks, each printed as a verdict line (PASS/FAIL check: figures) and in
@@ -25,13 +26,15 @@
 #             the warm-up exceeds the paused count by more than the clients' connections
 #   good      the good client and the soft-PLC see zero Modbus exceptions (and no failures)
 #   safe      no safe-state entry in the soak run (gateway summary safety_events = 0)
-#   p99       gateway loop-latency p99 of the soak run <= F x the quiet run's
+#   p99       gateway loop-latency p99 of the soak run <= max(F x quiet, quiet + D) (the
+#             latency is the plant steps from a sample to the PLC's echo of it, whole ms)
+#   watch     regmap watch still runs at the end
 # The CI version (ctest soak_ci): --minutes 3 --warmup-minutes 1 --rss-mb 2.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repo=$PWD
 
-minutes=60 warmup=5 quiet_min="" rss_mb=1 p99_factor=2 out="" build=build
+minutes=60 warmup=5 quiet_min="" rss_mb=1 p99_factor=2 p99_floor=0 out="" build=build
 scenario=config/scenarios/case_1-3.yaml
 while (($#)); do
   case "$1" in
@@ -40,23 +43,24 @@ while (($#)); do
     --quiet-minutes) quiet_min=${2:?}; shift 2 ;;
     --rss-mb) rss_mb=${2:?}; shift 2 ;;
     --p99-factor) p99_factor=${2:?}; shift 2 ;;
+    --p99-floor-ms) p99_floor=${2:?}; shift 2 ;;
     --out) out=${2:?}; shift 2 ;;
     --scenario) scenario=${2:?}; shift 2 ;;
     --build) build=${2:?}; shift 2 ;;
-    -h|--help) sed -n '2,31p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,35p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "soak: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
 num() { [[ $2 =~ ^[0-9]+([.][0-9]+)?$ ]] || { echo "soak: $1 must be a number, not '$2'" >&2; exit 2; }; }
 num --minutes "$minutes"; num --warmup-minutes "$warmup"; num --rss-mb "$rss_mb"
-num --p99-factor "$p99_factor"
+num --p99-factor "$p99_factor"; num --p99-floor-ms "$p99_floor"
 [[ -n $quiet_min ]] || quiet_min=$(awk -v m="$minutes" 'BEGIN { print (m < 3 ? m : 3) }')
 num --quiet-minutes "$quiet_min"
 awk -v w="$warmup" -v m="$minutes" 'BEGIN { exit !(w < m) }' ||
   { echo "soak: --warmup-minutes must be less than --minutes" >&2; exit 2; }
 
 [[ $build == /* ]] || build=$repo/$build
-hils=$build/apps/hils
+hils=$build/bin/hils
 [[ -x $hils ]] || { echo "soak: no $hils (build first: cmake --build BUILD --target hils)" >&2; exit 1; }
 py=/usr/bin/python3
 [[ -x $py ]] || { echo "soak: needs $py" >&2; exit 1; }
@@ -117,7 +121,7 @@ sample() {  # phase t_s name pid  -> a samples.csv row
   ticks=$((f[11] + f[12]))   # utime + stime (fields 14, 15)
   if [[ -n ${last_ticks[$key]:-} ]]; then
     cpu=$(awk -v d=$((ticks - ${last_ticks[$key]%:*})) -v dt="$(awk -v a="$2" -v b="${last_ticks[$key]#*:}" 'BEGIN{print a-b}')" \
-      -v hz="$clk_tck" 'BEGIN { printf "%.1f", dt > 0 ? 100 * d / hz / dt : 0 }')
+      -v hz="$clk_tck" 'BEGIN { printf "%.1f", (dt > 0 ? 100 * d / hz / dt : 0) }')
   else
     cpu=""
   fi
@@ -155,7 +159,8 @@ run_phase() {  # phase minutes
         --stats "$dir/abuse_$m.json" --width 6 &
       client_pids+=($!)
     done
-    "$hils" regmap watch "127.0.0.1:$gw_port" --interval-ms 500 >"$dir/watch.log" 2>&1 &
+    # its screens go nowhere (an hour of them is ~50 MB); its errors to watch.err
+    "$hils" regmap watch "127.0.0.1:$gw_port" --interval-ms 500 >/dev/null 2>"$dir/watch.err" &
     client_pids+=($!)
     "$py" "$clients" good "127.0.0.1:$gw_port" --stats "$dir/good.json" &
     client_pids+=($!)
@@ -178,8 +183,12 @@ run_phase() {  # phase minutes
     next=$((next + 10))
     while awk -v a="$(date +%s.%N)" -v b="$t0" -v n="$next" 'BEGIN { exit !(a - b < n) }'; do sleep 0.5; done
   done
-  sleep "$(awk -v a="$(date +%s.%N)" -v b="$t0" -v s="$secs" 'BEGIN { d = s - (a - b); print d > 0 ? d : 0 }')"
-  [[ $phase == soak ]] && paused_fds "$phase" end "$gw" "$sp"
+  sleep "$(awk -v a="$(date +%s.%N)" -v b="$t0" -v s="$secs" 'BEGIN { d = s - (a - b); print (d > 0 ? d : 0) }')"
+  if [[ $phase == soak ]]; then
+    paused_fds "$phase" end "$gw" "$sp"
+    # regmap watch is the second-to-last client started
+    kill -0 "${client_pids[-2]}" 2>/dev/null && echo yes >"$dir/watch_alive" || echo no >"$dir/watch_alive"
+  fi
   # Stop: the clients, then the gateway (its summary), then the soft-PLC, which by then has lost
   # its link (exit 4 expected; the gateway is stopped first so that the soft-PLC leaving does not
   # trip the safe state it judges).
@@ -219,9 +228,10 @@ echo "ended $(date -u +%FT%TZ), load $(cut -d' ' -f1-3 /proc/loadavg)" >>"$out/s
 
 # ---- verdicts ----
 rc=0
-"$py" - "$out" "$warmup" "$rss_mb" "$p99_factor" <<'EOF' || rc=$?
+"$py" - "$out" "$warmup" "$rss_mb" "$p99_factor" "$p99_floor" <<'EOF' || rc=$?
 import csv, json, os, sys
 out, warm_min, rss_mb, factor = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
+floor = float(sys.argv[5])
 rows = [r for r in csv.DictReader(open(f"{out}/samples.csv")) if r["phase"] == "soak"]
 paused = {r["when"]: r for r in csv.DictReader(open(f"{out}/paused_fds.csv"))}
 def js(p):
@@ -277,11 +287,15 @@ gs = js(f"{out}/soak/gateway/summary.json")
 gq = js(f"{out}/quiet/gateway/summary.json")
 def extra(s, k):
     return s.get("extra", s).get(k, s.get(k))
+watch_alive = open(f"{out}/soak/watch_alive").read().strip()
+check("watch", watch_alive == "yes", f"regmap watch running at the end: {watch_alive}"
+      + (f" ({open(out + '/soak/watch.err').read().strip()[-200:]})" if watch_alive != "yes" else ""))
 safety = extra(gs, "safety_events")
 check("safe", safety == 0, f"{safety} safe-state entries (quiet run: {extra(gq, 'safety_events')})")
 p_s, p_q = extra(gs, "loop_latency_p99_ms"), extra(gq, "loop_latency_p99_ms")
-check("p99", p_q is not None and p_s is not None and p_q > 0 and p_s <= factor * p_q,
-      f"loop latency p99 {p_s} ms under load vs {p_q} ms quiet (bound {factor} x = {factor * (p_q or 0):.2f} ms); "
+bound = max(factor * (p_q or 0), (p_q or 0) + floor)
+check("p99", p_q is not None and p_s is not None and p_q > 0 and p_s <= bound,
+      f"loop latency p99 {p_s} ms under load vs {p_q} ms quiet (bound max({factor} x, +{floor:g} ms) = {bound:.2f} ms); "
       f"p50 {extra(gs, 'loop_latency_p50_ms')} / {extra(gq, 'loop_latency_p50_ms')} ms, "
       f"max {extra(gs, 'loop_latency_max_ms')} / {extra(gq, 'loop_latency_max_ms')} ms")
 sq = js(f"{out}/quiet/softplc.json")

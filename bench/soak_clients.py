@@ -248,6 +248,9 @@ def ws(args, st):
         except (OSError, ConnectionError) as e:
             st["failures"] += 1
             st["last_failure"] = str(e)
+            st.setdefault("failure_log", [])
+            if len(st["failure_log"]) < 20:
+                st["failure_log"].append(f"{time.strftime('%H:%M:%S')} {e}")
             nap(1.0)
 
 

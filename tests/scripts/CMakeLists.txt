@@ -15,9 +15,9 @@ set_tests_properties(slurm_local_script PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 3
 # bench/soak.sh in its CI length (issue 14): a 3-minute quiet baseline, then 3 minutes of a
 # realtime gateway + soft-PLC under two WebSocket viewers, four abusive Modbus clients, regmap
 # watch and a good poller; judged after a 1-minute warm-up, RSS bound 2 MB. The loop-latency p99
-# bound is 3x the quiet run's here (2x in the hour-long run): on a shared 2-core CI machine the
-# two runs see different background load. Little CPU, ~6.5 min wall.
+# bound is max(3x, +10 ms: one PLC cycle) of the quiet run's here (2x in the hour-long run): on a
+# shared 2-core CI machine the two runs see different background load. Little CPU, ~6.5 min wall.
 add_test(NAME soak_ci
-         COMMAND sh -c "test -x /usr/bin/python3 || exec scripts/missing_dependency.sh /usr/bin/python3; exec bench/soak.sh --minutes 3 --warmup-minutes 1 --quiet-minutes 3 --rss-mb 2 --p99-factor 3 --build \"$0\" --out \"$0/soak_ci\"" ${CMAKE_BINARY_DIR}
+         COMMAND sh -c "test -x /usr/bin/python3 || exec scripts/missing_dependency.sh /usr/bin/python3; exec bench/soak.sh --minutes 3 --warmup-minutes 1 --quiet-minutes 3 --rss-mb 2 --p99-factor 3 --p99-floor-ms 10 --build \"$0\" --out \"$0/soak_ci\"" ${CMAKE_BINARY_DIR}
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(soak_ci PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 LABELS soak)
