@@ -242,8 +242,17 @@ def ws(args, st):
                         off = 10
                     if len(buf) < off + n:
                         break
-                    st["frames"] += 1
+                    opcode, payload = buf[0] & 0x0F, buf[off:off + n]
                     buf = buf[off + n:]
+                    if opcode == 0x9:  # ping: a viewer answers (masked, as a client must)
+                        mask = os.urandom(4)
+                        s.sendall(bytes([0x8A, 0x80 | len(payload)]) + mask
+                                  + bytes(b ^ mask[i % 4] for i, b in enumerate(payload)))
+                        st["pings"] = st.get("pings", 0) + 1
+                    elif opcode == 0x8:
+                        raise ConnectionError("close frame from the server")
+                    else:
+                        st["frames"] += 1
             s.close()
         except (OSError, ConnectionError) as e:
             st["failures"] += 1

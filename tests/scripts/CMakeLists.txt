@@ -9,8 +9,7 @@ set_tests_properties(validation_tables_script PROPERTIES SKIP_RETURN_CODE 77 TIM
 # job array and stops with nothing left. Skips where Slurm cannot start, unless CI=true.
 add_test(NAME slurm_local_script COMMAND tests/scripts/slurm_local_test.sh
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-set_tests_properties(slurm_local_script PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS slurm
-                     RUN_SERIAL TRUE)
+set_tests_properties(slurm_local_script PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS slurm)
 
 # bench/soak.sh in its CI length (issue 14): a 3-minute quiet baseline, then 3 minutes of a
 # realtime gateway + soft-PLC under two WebSocket viewers, four abusive Modbus clients, regmap
@@ -20,4 +19,5 @@ set_tests_properties(slurm_local_script PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 3
 add_test(NAME soak_ci
          COMMAND sh -c "test -x /usr/bin/python3 || exec scripts/missing_dependency.sh /usr/bin/python3; exec bench/soak.sh --minutes 3 --warmup-minutes 1 --quiet-minutes 3 --rss-mb 2 --p99-factor 3 --p99-floor-ms 10 --build \"$0\" --out \"$0/soak_ci\"" ${CMAKE_BINARY_DIR}
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-set_tests_properties(soak_ci PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 LABELS soak)
+# RUN_SERIAL: the quiet baseline and the loaded run must not see the rest of the suite's load.
+set_tests_properties(soak_ci PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 LABELS soak RUN_SERIAL TRUE)
