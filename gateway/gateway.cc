@@ -227,11 +227,10 @@ void Gateway::Impl::OnWrite(const std::vector<int>& entries) {
       // 7 s late), nor an id from the future.
       if (echo != last_echo_ && echo > 0 && echo <= static_cast<double>(steps_)) {
         last_echo_ = echo;
-        const double lat_ms = (static_cast<double>(steps_) - echo) * plant_->dt_s() * 1e3;
+        const long lag = std::lround(static_cast<double>(steps_) - echo);
         std::lock_guard lock(latency_mutex_);
-        if (static_cast<long>(latency_ms_.size()) < kMaxLatencySamples) {
-          latency_ms_.push_back(lat_ms);
-        }
+        ++latency_steps_[lag];
+        ++latency_samples_;
       }
     } else if (e == step_entry_) {
       step = true;
@@ -438,21 +437,26 @@ GatewayStats Gateway::Impl::Stats() const {
     s.web_frames_sent = web_->frames_sent();
     s.web_frames_dropped = web_->frames_dropped();
   }
-  std::vector<double> lat;
   {
     std::lock_guard lock(latency_mutex_);
-    lat = latency_ms_;
-  }
-  s.loop_latency.samples = static_cast<long>(lat.size());
-  if (!lat.empty()) {
-    std::sort(lat.begin(), lat.end());
-    auto pct = [&](double p) {
-      const size_t i = static_cast<size_t>(std::ceil(p * lat.size())) - 1;
-      return lat[std::min(i, lat.size() - 1)];
-    };
-    s.loop_latency.p50_ms = pct(0.50);
-    s.loop_latency.p99_ms = pct(0.99);
-    s.loop_latency.max_ms = lat.back();
+    const long n = latency_samples_;
+    s.loop_latency.samples = n;
+    if (n > 0) {
+      const double step_ms = plant_->dt_s() * 1e3;
+      // The sample of rank ceil(p n) (1-based) in ascending order, as a sorted list gives it.
+      auto pct = [&](double p) {
+        const long rank = std::max(1L, static_cast<long>(std::ceil(p * static_cast<double>(n))));
+        long seen = 0;
+        for (const auto& [lag, count] : latency_steps_) {
+          seen += count;
+          if (seen >= rank) return static_cast<double>(lag) * step_ms;
+        }
+        return static_cast<double>(latency_steps_.rbegin()->first) * step_ms;
+      };
+      s.loop_latency.p50_ms = pct(0.50);
+      s.loop_latency.p99_ms = pct(0.99);
+      s.loop_latency.max_ms = static_cast<double>(latency_steps_.rbegin()->first) * step_ms;
+    }
   }
   return s;
 }

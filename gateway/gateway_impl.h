@@ -13,6 +13,7 @@
 #include <cstring>
 #include <limits>
 #include <list>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -43,7 +44,6 @@ using sim::Signal;
 namespace detail {
 inline constexpr int kMaxCatchUpBurst = 50;  // steps per timer callback before yielding to I/O
 inline constexpr size_t kReadBufferSize = 4 * kMaxAduSize;
-inline constexpr long kMaxLatencySamples = 10'000'000;
 
 // The plant's status word as bits; a value no uint32 holds (NaN, negative) counts as none.
 inline uint32_t StatusBits(double v) {
@@ -185,8 +185,12 @@ class Gateway::Impl : public WriteListener, public WebBackend {
   std::atomic<bool> safe_{false};
   std::atomic<double> sim_time_atomic_{0.0};
   std::atomic<int64_t> run_start_ns_{0}, run_end_ns_{0};
+  // Loop-latency samples as a histogram of whole plant steps (a sample is a whole number of
+  // steps): exact percentiles in constant memory. A list of every sample grew 8 bytes per PLC
+  // cycle, ~3 MB an hour at 10 ms (bench/soak.sh).
   mutable std::mutex latency_mutex_;
-  std::vector<double> latency_ms_;
+  std::map<long, long> latency_steps_;  // lag in steps -> samples
+  long latency_samples_ = 0;
 };
 
 }  // namespace hils::gateway
