@@ -7,6 +7,30 @@
 
 namespace hils::plc {
 
+namespace {
+constexpr int64_t kSub = int64_t{1} << SampleSeries::kSubBits;
+constexpr int64_t kMaxNs = int64_t{100} * 1'000'000'000;  // 100 s: longer ones share the last
+
+size_t BucketOf(double s) {
+  const double ns_d = std::clamp(s * 1e9, 0.0, static_cast<double>(kMaxNs));
+  const auto ns = static_cast<int64_t>(std::llround(ns_d));
+  if (ns < kSub) return static_cast<size_t>(ns);
+  const int e = 63 - __builtin_clzll(static_cast<unsigned long long>(ns));  // >= kSubBits
+  const int shift = e - SampleSeries::kSubBits;
+  return static_cast<size_t>(kSub + static_cast<int64_t>(shift) * kSub + ((ns >> shift) - kSub));
+}
+
+// The middle of a bucket, seconds.
+double BucketMid(size_t i) {
+  const auto idx = static_cast<int64_t>(i);
+  if (idx < kSub) return static_cast<double>(idx) * 1e-9;
+  const int64_t shift = (idx - kSub) / kSub;
+  const int64_t lo = (kSub + (idx - kSub) % kSub) << shift;
+  const double width = static_cast<double>(int64_t{1} << shift);
+  return (static_cast<double>(lo) + (width - 1) / 2) * 1e-9;
+}
+}  // namespace
+
 void SampleSeries::Add(double s) {
   if (count_ == 0) {
     min_ = max_ = s;
@@ -16,11 +40,13 @@ void SampleSeries::Add(double s) {
   }
   sum_ += s;
   ++count_;
-  if (samples_.size() < kMaxSamples) samples_.push_back(s);
+  const size_t b = BucketOf(s);
+  if (b >= buckets_.size()) buckets_.resize(b + 1, 0);
+  ++buckets_[b];
 }
 
 void SampleSeries::Clear() {
-  samples_.clear();
+  buckets_.clear();
   count_ = 0;
   min_ = max_ = sum_ = 0;
 }
@@ -32,13 +58,16 @@ Summary SampleSeries::Summarize() const {
   r.min_s = min_;
   r.max_s = max_;
   r.mean_s = sum_ / static_cast<double>(count_);
-  std::vector<double> v = samples_;
   auto pct = [&](double q) {
-    // Nearest-rank percentile.
-    const size_t k = static_cast<size_t>(std::ceil(q * static_cast<double>(v.size()))) - 1;
-    const size_t idx = std::min(k, v.size() - 1);
-    std::nth_element(v.begin(), v.begin() + static_cast<long>(idx), v.end());
-    return v[idx];
+    // Nearest rank: the sample of rank ceil(q n), 1-based.
+    const auto rank =
+        std::max<int64_t>(1, static_cast<int64_t>(std::ceil(q * static_cast<double>(count_))));
+    int64_t seen = 0;
+    for (size_t i = 0; i < buckets_.size(); ++i) {
+      seen += buckets_[i];
+      if (seen >= rank) return std::clamp(BucketMid(i), min_, max_);
+    }
+    return max_;
   };
   r.p50_s = pct(0.50);
   r.p99_s = pct(0.99);

@@ -13,17 +13,22 @@ struct Summary {
   double min_s = 0, p50_s = 0, p99_s = 0, max_s = 0, mean_s = 0;
 };
 
-/// Keeps samples for exact percentiles (up to kMaxSamples; min/max/mean stay exact beyond).
+/// A histogram of durations for percentiles in bounded memory: whole nanoseconds below 1024 ns,
+/// above that 1024 buckets per octave (a bucket is at most 0.1 % of its value wide); p50/p99 are
+/// the middle of the nearest-rank sample's bucket, within min..max. min/max/mean are exact.
+/// (A list of every sample, as before, grew 8 bytes per sample per series: some 20 MB an hour
+/// for a 10 ms soft-PLC, bench/soak.sh.) At most ~28 k buckets (100 s), allocated as reached.
 class SampleSeries {
  public:
-  static constexpr size_t kMaxSamples = 1 << 21;
+  static constexpr int kSubBits = 10;  // 1024 buckets per octave
   void Add(double seconds);
   Summary Summarize() const;
   void Clear();
   int64_t count() const { return count_; }
+  size_t buckets() const { return buckets_.size(); }  // the memory it holds, 8 bytes each
 
  private:
-  std::vector<double> samples_;
+  std::vector<int64_t> buckets_;
   int64_t count_ = 0;
   double min_ = 0, max_ = 0, sum_ = 0;
 };
