@@ -69,7 +69,7 @@ write_config() {
   mkdir -p "$dir"
   chmod 0700 "$dir"
   mkdir -p "$dir/munge" "$dir/state" "$dir/spool" "$dir/log" "$dir/run" "$dir/tmp"
-  chmod 0755 "$dir/munge"   # munged wants its socket's directory searchable by all
+  chmod 0755 "$dir/munge"   # munged wants its socket's directories searchable by all
   if [[ ! -s $dir/munge/munge.key ]]; then
     (umask 077 && head -c 1024 /dev/urandom >"$dir/munge/munge.key")
   fi
@@ -148,7 +148,8 @@ start() {
 
   if ! running_pid munged "$dir/munge/munged.pid" >/dev/null; then
     rm -f "$munge_sock" "$munge_sock.lock"
-    # --force: munged refuses a socket directory outside /run otherwise when run as root.
+    # --force: munged refuses a socket behind a directory others cannot search, and $dir is
+    # 0700 (only this user's processes may authenticate); with it, that is a warning.
     munged --force --socket="$munge_sock" --key-file="$dir/munge/munge.key" \
       --pid-file="$dir/munge/munged.pid" --log-file="$dir/log/munged.log" \
       --seed-file="$dir/munge/munged.seed" ||
