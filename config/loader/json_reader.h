@@ -13,6 +13,16 @@
 namespace hils::config {
 
 struct JsonValue {
+  // Declared here, defaulted in the .cc: a member vector of pair<string, JsonValue> needs the
+  // type complete when the special members are defined (clang with libstdc++ refuses the
+  // implicit ones, defined inside the class).
+  JsonValue();
+  JsonValue(const JsonValue&);
+  JsonValue(JsonValue&&) noexcept;
+  JsonValue& operator=(const JsonValue&);
+  JsonValue& operator=(JsonValue&&) noexcept;
+  ~JsonValue();
+
   enum class Kind { kNull, kBool, kNumber, kString, kArray, kObject };
   Kind kind = Kind::kNull;
   bool boolean = false;
