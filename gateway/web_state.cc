@@ -3,15 +3,19 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
 #include "config/loader/json.h"
+#include "config/loader/json_reader.h"
 #include "modbus/registers.h"
 
 namespace hils::gateway {
 
 using config::JsonQuote;
+using config::JsonValue;
+using config::ParseJson;
 using config::RegisterEntry;
 using modbus::DataType;
 
@@ -255,6 +259,68 @@ std::string BuildStateHead(long seq, long steps, const sim::SignalFrame& frame,
       status.modbus_clients, status.web_clients, status.safe_state ? "true" : "false",
       status.plant_status);
   return s;
+}
+
+ControlResult HandleControlMessage(std::string_view text, const std::string& peer, bool same_origin,
+                                   bool control_enabled, const std::vector<int>& controls,
+                                   RegisterImage& image) {
+  std::string parse_error;
+  const auto msg = ParseJson(text, &parse_error);
+  std::string id = "null";
+  if (msg) {
+    if (const JsonValue* v = msg->Get("id")) {
+      if (v->is_number()) id = JsonNumber(v->number);
+      if (v->is_string()) id = config::JsonQuote(v->string);
+    }
+  }
+  auto refuse = [&](const std::string& what, const std::string& error) {
+    return ControlResult{fmt::format(R"({{"type":"ack","id":{},"ok":false,"error":{}}})", id,
+                                     config::JsonQuote(error)),
+                         fmt::format("{}: {} refused: {}", peer, what, error), false};
+  };
+  if (!msg || !msg->is_object()) {
+    return refuse("message", msg ? "not a JSON object" : "not JSON: " + parse_error);
+  }
+  const JsonValue* type = msg->Get("type");
+  if (!type || !type->is_string() || type->string != "write") {
+    return refuse("message", R"(unknown message type (want {"type": "write", ...}))");
+  }
+  const JsonValue* name_v = msg->Get("name");
+  const std::string name = name_v && name_v->is_string() ? name_v->string : "";
+  const JsonValue* value_v = msg->Get("value");
+  // null stands for NaN (JSON has none), so it meets the same check as a NaN on Modbus.
+  const double value =
+      value_v && value_v->is_number() ? value_v->number : std::numeric_limits<double>::quiet_NaN();
+  // The name as the client sent it, cut: it is echoed in the ack and the events log.
+  const std::string shown = name.size() > 64 ? name.substr(0, 64) + "..." : name;
+  const std::string what =
+      fmt::format("{} = {}", shown.empty() ? "?" : shown,
+                  value_v && value_v->is_number() ? JsonNumber(value) : "null");
+  if (!control_enabled)
+    return refuse(what, "read-only view (start the gateway with --http-control)");
+  if (!same_origin) return refuse(what, "write from a page of another site");
+  if (!value_v || !(value_v->is_number() || value_v->is_null())) {
+    return refuse(what, "\"value\" must be a number");
+  }
+  int entry = -1;
+  std::string allowed;
+  for (int e : controls) {
+    const auto& re = image.map().entries[e];
+    if (re.name == name) entry = e;
+    allowed += (allowed.empty() ? "" : ", ") + re.name;
+  }
+  if (entry < 0) {
+    return refuse(what, fmt::format("\"{}\" is not an operator control (allowed: {})", shown,
+                                    allowed.empty() ? "none in this map" : allowed));
+  }
+  std::string reason;
+  const Exception exc = image.WriteEdge(entry, value, &reason);
+  if (exc != Exception::kNone) {
+    return refuse(what, fmt::format("exception {:02X}: {}", static_cast<int>(exc), reason));
+  }
+  return ControlResult{
+      fmt::format(R"({{"type":"ack","id":{},"ok":true}})", id),
+      fmt::format("{}: {} {} accepted", peer, what, image.map().entries[entry].unit), true};
 }
 
 }  // namespace hils::gateway

@@ -87,4 +87,20 @@ std::string BuildStateHead(long seq, long steps, const sim::SignalFrame& frame,
 /// else three decimals; "NaN"/"inf" spelled out.
 std::string ValueText(const config::RegisterEntry& e, double edge_value);
 
+/// What a web client's control message did (Gateway::Impl::OnMessage sends `reply`, logs `event`
+/// as "web-write", and after a write tells the lockstep clock and the PLC-output bookkeeping).
+struct ControlResult {
+  std::string reply;     // the ack: {"type":"ack","id":...,"ok":true|false[,"error":...]}
+  std::string event;     // "peer: name = value accepted" or "... refused: why"
+  bool written = false;  // the value was applied: image.touched() holds the entries
+};
+
+/// A WebSocket client's text message, {"type": "write", "name": N, "value": V, "id": I}
+/// (docs/web_view.md): V is written to `image` through RegisterImage::WriteEdge when writes are
+/// enabled (`control_enabled`, --http-control), the page is of the same site, and N names one of
+/// the `controls` entries. Anything else is refused with the reason in the ack.
+ControlResult HandleControlMessage(std::string_view text, const std::string& peer, bool same_origin,
+                                   bool control_enabled, const std::vector<int>& controls,
+                                   RegisterImage& image);
+
 }  // namespace hils::gateway
