@@ -9,8 +9,10 @@
 
 namespace hils::sim {
 
-Scenario LoadScenario(const std::string& path, ScenarioText* text) {
-  const config::Node root = config::Node::LoadFile(path);
+namespace {
+
+// Both entry points: `root` is the scenario's mapping (its `base:` chain merged), `path` its file.
+Scenario LoadScenarioFrom(const config::Node& root, const std::string& path, ScenarioText* text) {
   Scenario s;
   s.file = path;
   s.name = root.String("name", std::filesystem::path(path).stem().string());
@@ -82,6 +84,16 @@ Scenario LoadScenario(const std::string& path, ScenarioText* text) {
     text->resolved = root.ResolvedYaml();
   }
   return s;
+}
+
+}  // namespace
+
+Scenario LoadScenario(const std::string& path, ScenarioText* text) {
+  return LoadScenarioFrom(config::Node::LoadFile(path), path, text);
+}
+
+Scenario LoadScenarioString(const std::string& yaml, const std::string& name, ScenarioText* text) {
+  return LoadScenarioFrom(config::Node::LoadString(yaml, name), name, text);
 }
 
 std::map<std::string, std::string> InstrumentMetadata(const Scenario& sc) {

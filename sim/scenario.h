@@ -67,6 +67,10 @@ struct ScenarioText {
 /// Loads and validates a scenario file and its `base:` chain (config/loader/config_node.h);
 /// throws config::ConfigError ("file:line: key: message"). With `text`, also renders it.
 Scenario LoadScenario(const std::string& path, ScenarioText* text = nullptr);
+/// The same from YAML text; `name` stands for the file in errors and the default name, and a
+/// `base:` is taken relative to its folder (tests, fuzz/scenario_fuzz.cc).
+Scenario LoadScenarioString(const std::string& yaml, const std::string& name,
+                            ScenarioText* text = nullptr);
 
 /// What a run's metadata says about its instruments: "instruments" = "ideal", or "modelled on N
 /// channels" (noise, delay, sampling, bias, drift or dropouts on N measured signals; the MRU
