@@ -18,13 +18,20 @@ struct Lines {
   std::vector<std::string> text;
 };
 
-Lines ReadLines(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(fmt::format("{}: cannot open file", path));
-  Lines l{path, {}};
+Lines SplitLines(const WamitText& file) {
+  std::istringstream in(file.text);
+  Lines l{file.name, {}};
   std::string s;
   while (std::getline(in, s)) l.text.push_back(s);
   return l;
+}
+
+WamitText ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(fmt::format("{}: cannot open file", path));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return {path, std::move(ss).str()};
 }
 
 std::vector<double> Numbers(const Lines& f, size_t line_index) {
@@ -73,12 +80,25 @@ double AfterKey(const Lines& f, const std::string& key, int which) {
 }  // namespace
 
 HydroDatabase LoadWamit(const std::string& base, double water_density_kg_m3) {
-  HydroDatabase db;
+  WamitFiles files;
+  files.gdf = ReadText(base + ".gdf");
+  files.out = ReadText(base + ".out");
+  files.frc = ReadText(base + ".frc");
+  files.hst = ReadText(base + ".hst");
+  files.f1 = ReadText(base + ".1");
+  files.f3 = ReadText(base + ".3");
+  HydroDatabase db = ParseWamit(files, water_density_kg_m3);
   db.source = "wamit:" + base;
+  return db;
+}
+
+HydroDatabase ParseWamit(const WamitFiles& files, double water_density_kg_m3) {
+  HydroDatabase db;
+  db.source = "wamit:" + files.gdf.name;
   db.water_density_kg_m3 = water_density_kg_m3;
 
   // .gdf: ULEN GRAV on line 2, ISX ISY on line 3.
-  const Lines gdf = ReadLines(base + ".gdf");
+  const Lines gdf = SplitLines(files.gdf);
   if (gdf.text.size() < 3) Bad(gdf, 0, "too short for a WAMIT GDF header");
   const auto ug = Numbers(gdf, 1);
   const auto sym = Numbers(gdf, 2);
@@ -89,14 +109,14 @@ HydroDatabase LoadWamit(const std::string& base, double water_density_kg_m3) {
   const double rho = water_density_kg_m3, g = db.gravity_mps2;
 
   // .out: volume and centre of buoyancy.
-  const Lines out = ReadLines(base + ".out");
+  const Lines out = SplitLines(files.out);
   db.volume_m3 = AfterKey(out, "Volumes (VOLX,VOLY,VOLZ)", 2);
   db.p_OB = {AfterKey(out, "Center of Buoyancy (Xb,Yb,Zb)", 0),
              AfterKey(out, "Center of Buoyancy (Xb,Yb,Zb)", 1),
              AfterKey(out, "Center of Buoyancy (Xb,Yb,Zb)", 2)};
 
   // .frc alternative form 1: header, IOPTN, VCG, XPRDCT (3 lines).
-  const Lines frc = ReadLines(base + ".frc");
+  const Lines frc = SplitLines(files.frc);
   if (frc.text.size() < 6) Bad(frc, 0, "too short for a WAMIT FRC (alternative form 1)");
   const auto vcg = Numbers(frc, 2);
   if (vcg.size() != 1) Bad(frc, 2, "expected VCG (alternative form 1 only is supported)");
@@ -116,7 +136,7 @@ HydroDatabase LoadWamit(const std::string& base, double water_density_kg_m3) {
   db.m_rb = RigidBodyMassMatrix(mass, db.p_OG, i_o + mass * s * s);
 
   // .hst -> full restoring -> waterplane part.
-  const Lines hst = ReadLines(base + ".hst");
+  const Lines hst = SplitLines(files.hst);
   Matrix6d c_full = Matrix6d::Zero();
   for (size_t i = 0; i < hst.text.size(); ++i) {
     const auto v = Numbers(hst, i);
@@ -130,7 +150,7 @@ HydroDatabase LoadWamit(const std::string& base, double water_density_kg_m3) {
       c_full - GravityBuoyancyRestoring(rho * g * db.volume_m3, db.p_OB, mass * g, db.p_OG);
 
   // .1: added mass and damping.
-  const Lines f1 = ReadLines(base + ".1");
+  const Lines f1 = SplitLines(files.f1);
   std::map<double, std::pair<Matrix6d, Matrix6d>> rad;  // omega -> (A, B)
   for (size_t i = 0; i < f1.text.size(); ++i) {
     const auto v = Numbers(f1, i);
@@ -160,7 +180,7 @@ HydroDatabase LoadWamit(const std::string& base, double water_density_kg_m3) {
   if (db.omega_rad_s.empty()) Bad(f1, 0, "no finite-period records");
 
   // .3: excitation.
-  const Lines f3 = ReadLines(base + ".3");
+  const Lines f3 = SplitLines(files.f3);
   std::map<double, std::map<double, Vector6cd>> exc;  // heading_deg -> omega -> X
   for (size_t i = 0; i < f3.text.size(); ++i) {
     const auto v = Numbers(f3, i);
@@ -209,7 +229,11 @@ HydroDatabase LoadWamit(const std::string& base, double water_density_kg_m3) {
 }
 
 WamitRaoTable LoadWamitRao(const std::string& path, double ulen_m) {
-  const Lines f = ReadLines(path);
+  return ParseWamitRao(ReadText(path), ulen_m);
+}
+
+WamitRaoTable ParseWamitRao(const WamitText& file, double ulen_m) {
+  const Lines f = SplitLines(file);
   WamitRaoTable t;
   for (size_t i = 0; i < f.text.size(); ++i) {
     const auto v = Numbers(f, i);

@@ -25,11 +25,25 @@ namespace hils::sim::hydro {
 /// std::runtime_error "file:line: message" on a missing file or malformed line.
 HydroDatabase LoadWamit(const std::string& base, double water_density_kg_m3 = 1025.0);
 
+/// One WAMIT output file's text and the name its errors give.
+struct WamitText {
+  std::string name;
+  std::string text;
+};
+/// The files LoadWamit reads (f1: the .1 file, f3: the .3 file).
+struct WamitFiles {
+  WamitText gdf, out, frc, hst, f1, f3;
+};
+/// LoadWamit on texts already read (LoadWamit reads the six files, then calls this).
+HydroDatabase ParseWamit(const WamitFiles& files, double water_density_kg_m3 = 1025.0);
+
 /// One WAMIT .4 (or .3) record set, dimensional: rao[{period_s, heading_deg}] = 6 complex.
 struct WamitRaoTable {
   std::map<std::pair<double, double>, Vector6cd> values;
 };
 /// Reads a .4 motion RAO file (scale = ULEN for the rotations: xi = xibar / L^n).
 WamitRaoTable LoadWamitRao(const std::string& path, double ulen_m = 1.0);
+/// LoadWamitRao on a text already read.
+WamitRaoTable ParseWamitRao(const WamitText& file, double ulen_m = 1.0);
 
 }  // namespace hils::sim::hydro
