@@ -537,7 +537,7 @@ bool ProgramInstance::Execute(const st::Type* block, uint32_t off, int64_t initi
   c.mem = reinterpret_cast<uint8_t*>(memory_.data());
   c.self = c.mem + off;
   c.now_ns = now_ns;
-  c.budget = st::kLoopBudget;
+  c.budget = c.budget_limit = loop_budget_;
   c.services = services_;
   try {
     block->code->Run(c);

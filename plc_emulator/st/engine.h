@@ -98,6 +98,9 @@ struct VarHandle {
   static constexpr uint8_t kBigEndianForm = 0x40;
 };
 
+/// Loop iterations a scan may run before the watchdog faults (ST102, PLC to STOP).
+inline constexpr int64_t kDefaultLoopBudget = 10'000'000;
+
 class ProgramInstance {
  public:
   explicit ProgramInstance(std::shared_ptr<const CompiledProgram> program);
@@ -116,6 +119,9 @@ class ProgramInstance {
   /// null. Attach before the first Scan; must outlive every Scan/RunBlock.
   void AttachServices(SystemServices* services) { services_ = services; }
   SystemServices* services() const { return services_; }
+  /// The watchdog's loop budget per scan (kDefaultLoopBudget unless set; fuzz/st_engine_fuzz.cc
+  /// lowers it, so a runaway loop costs milliseconds, not seconds).
+  void SetLoopBudget(int64_t iterations) { loop_budget_ = iterations; }
   bool stopped() const { return stopped_; }
   const std::optional<Diagnostic>& fault() const { return fault_; }
   /// Warm restart: leave STOP, re-initialise every non-RETAIN variable.
@@ -156,6 +162,7 @@ class ProgramInstance {
   std::vector<uint64_t> memory_;  // 8-byte aligned variable memory
   bool stopped_ = false;
   std::optional<Diagnostic> fault_;
+  int64_t loop_budget_ = kDefaultLoopBudget;
 };
 
 }  // namespace hils::plc

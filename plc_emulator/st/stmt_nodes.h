@@ -15,14 +15,12 @@
 
 namespace hils::plc::st {
 
-/// Loop iterations allowed per scan before the watchdog faults (ST102).
-inline constexpr int64_t kLoopBudget = 10'000'000;
-
 inline void Tick(Ctx& c, uint32_t loc) {
   if (--c.budget < 0) {
     throw Fault{
         "ST102",
-        "watchdog: more than " + std::to_string(kLoopBudget) + " loop iterations in one scan", loc};
+        "watchdog: more than " + std::to_string(c.budget_limit) + " loop iterations in one scan",
+        loc};
   }
 }
 

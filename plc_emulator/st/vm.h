@@ -129,6 +129,7 @@ struct Ctx {
   uint8_t* fbp = nullptr;
   int64_t now_ns = 0;
   int64_t budget = 0;                  // loop iterations left in this scan (watchdog)
+  int64_t budget_limit = 0;            // the scan's budget, for the watchdog's message
   SystemServices* services = nullptr;  // passed to system-block bodies
 };
 
