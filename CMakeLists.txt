@@ -17,6 +17,29 @@ if(HILS_WERROR)
   add_compile_options(-Werror)
 endif()
 
+# Sanitizer and fuzzing builds (docs/reliability.md, "Fuzzing"): scripts/test.sh builds build-san/
+# with both. HILS_SANITIZE: every target with ASan (LeakSanitizer included) and UBSan, aborting at
+# the first finding. HILS_FUZZ (clang only, implies HILS_SANITIZE): the libraries also carry
+# libFuzzer's coverage instrumentation (-fsanitize=fuzzer-no-link) and fuzz/ builds one libFuzzer
+# executable per target; the tests link the same libraries (the sanitizer runtimes provide the
+# coverage hooks), so one build dir serves both.
+option(HILS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HILS_FUZZ "Build the libFuzzer targets in fuzz/ (clang; implies HILS_SANITIZE)" OFF)
+if(HILS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HILS_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(HILS_SANITIZE ON CACHE BOOL "" FORCE)
+endif()
+if(HILS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+  if(HILS_FUZZ)
+    add_compile_options(-fsanitize=fuzzer-no-link)
+  endif()
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
@@ -48,6 +71,9 @@ option(HILS_BUILD_TESTS "Build tests" ON)
 if(HILS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(HILS_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 option(HILS_BUILD_BENCH "Build benchmarks" ON)
 if(HILS_BUILD_BENCH)
