@@ -51,7 +51,7 @@ class WebServer::Impl : public std::enable_shared_from_this<WebServer::Impl> {
   class WsSession;
 
   Impl(asio::io_context& io, WebServerOptions options, WebBackend* backend)
-      : io_(io), opt_(std::move(options)), backend_(backend), acceptor_(io), accept_retry_(io) {
+      : opt_(std::move(options)), backend_(backend), acceptor_(io), accept_retry_(io) {
     try {
       const std::string host = opt_.address == "localhost" ? "127.0.0.1" : opt_.address;
       const tcp::endpoint ep(asio::ip::make_address(host), opt_.port);
@@ -109,7 +109,6 @@ class WebServer::Impl : public std::enable_shared_from_this<WebServer::Impl> {
  private:
   void Accept();
 
-  asio::io_context& io_;
   WebServerOptions opt_;
   WebBackend* backend_;
   tcp::acceptor acceptor_;

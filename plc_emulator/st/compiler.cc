@@ -14,16 +14,19 @@ void Compiler::Run(const std::string& program) {
   MakeElementary();
   RegisterDecls();
   if (!diags.empty()) return;
-  for (auto& [name, decl] : type_decls_) {
-    Guard([&] { ResolveTypeDecl(*decl); });
+  // The lambdas take the element, not a structured binding (clang 14 cannot capture those).
+  for (auto& entry : type_decls_) {
+    Guard([&] { ResolveTypeDecl(*entry.second); });
   }
   LayoutGlobals();
   LayoutAreas();
   LayoutTags();
-  for (auto& [name, pou] : pous_) {
+  for (auto& entry : pous_) {
+    auto& pou = entry.second;
     if (pou->kind != PouKind::kFunction) Guard([&] { ResolveFb(*pou); });
   }
-  for (auto& [name, pou] : pous_) {
+  for (auto& entry : pous_) {
+    auto& pou = entry.second;
     if (pou->kind == PouKind::kFunction) Guard([&] { LayoutFunction(*pou); });
   }
   if (!diags.empty()) return;
