@@ -1,0 +1,3 @@
+// golden: program=Main cycles=1
+FUNCTION_BLOCK OnlyAnFb
+END_FUNCTION_BLOCK

@@ -1,0 +1,4 @@
+PROGRAM p
+VAR a : ARRAY[1..3] OF INT; i : INT := 7; END_VAR
+a[i] := 1;
+END_PROGRAM
