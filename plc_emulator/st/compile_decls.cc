@@ -157,7 +157,8 @@ const Type* Compiler::ResolveType(const TypeSpec& s, Scope& cs) {
       t->align = elem->align;
       t->defaults.resize(t->size);
       for (uint64_t i = 0; i < count; ++i) {
-        std::memcpy(t->defaults.data() + i * elem->size, elem->defaults.data(), elem->size);
+        if (elem->size)
+          std::memcpy(t->defaults.data() + i * elem->size, elem->defaults.data(), elem->size);
       }
       t->done = true;
       return t;
@@ -267,7 +268,7 @@ void Compiler::AddDecl(Type* t, const VarDecl& d, bool is_function) {
   t->align = std::max(t->align, align);
   t->size = m.offset + size;
   t->defaults.resize(t->size);
-  if (!inout) std::memcpy(t->defaults.data() + m.offset, mt->defaults.data(), mt->size);
+  if (!inout && mt->size) std::memcpy(t->defaults.data() + m.offset, mt->defaults.data(), mt->size);
   t->members.push_back(m);
   if (d.init) {
     if (inout) Fail(d.init->loc, "ST058", "a VAR_IN_OUT cannot have an initial value");
@@ -363,7 +364,7 @@ void Compiler::LayoutGlobals() {
         m.retain = d.retain;
         m.loc = d.loc;
         m.offset = AllocMem(t->size, t->align);
-        std::memcpy(P.image.data() + m.offset, t->defaults.data(), t->size);
+        if (t->size) std::memcpy(P.image.data() + m.offset, t->defaults.data(), t->size);
         if (d.init) ApplyInit(t, *d.init, P.image, m.offset, cs);
         P.globals.push_back(m);
       });
@@ -416,7 +417,7 @@ void Compiler::LayoutDataBlock(const DataBlock& db) {
   m.db = true;
   m.loc = db.loc;
   m.offset = AllocMem(t->size, t->align);
-  std::memcpy(P.image.data() + m.offset, t->defaults.data(), t->size);
+  if (t->size) std::memcpy(P.image.data() + m.offset, t->defaults.data(), t->size);
   for (const StmtPtr& st : db.start_values) Guard([&] { ApplyStartValue(*st, t, m.offset); });
   P.globals.push_back(m);
 }
@@ -558,7 +559,8 @@ void Compiler::LayoutFunction(const Pou& pou) {
     fr->size = m.offset + f->ret->size;
     fr->defaults.resize(fr->size);
     // The result's initial value (a STRING's header holds its maximum length).
-    std::memcpy(fr->defaults.data() + m.offset, f->ret->defaults.data(), f->ret->size);
+    if (f->ret->size)
+      std::memcpy(fr->defaults.data() + m.offset, f->ret->defaults.data(), f->ret->size);
     fr->members.push_back(m);
   }
   for (const VarDecl& d : pou.vars) {

@@ -71,7 +71,7 @@ void Compiler::LayoutObs() {
     ob.text = pou->text;
     ob.type = t;
     ob.off = AllocMem(t->size, t->align);
-    std::memcpy(P.image.data() + ob.off, t->defaults.data(), t->size);
+    if (t->size) std::memcpy(P.image.data() + ob.off, t->defaults.data(), t->size);
     if (const Member* ic = t->Find("INITIAL_CALL");
         ic && ic->type->kind == TK::kBool && ic->section == Section::kInput) {
       ob.initial_call_off = ob.off + ic->offset;
@@ -123,7 +123,7 @@ bool Compiler::SelectRoot(const std::string& program) {
     return true;
   }
   P.root_off = AllocMem(root->size, root->align);
-  std::memcpy(P.image.data() + P.root_off, root->defaults.data(), root->size);
+  if (root->size) std::memcpy(P.image.data() + P.root_off, root->defaults.data(), root->size);
   CollectRetain(root, P.root_off);
   return true;
 }

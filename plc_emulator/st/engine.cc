@@ -508,7 +508,9 @@ std::optional<std::pair<const Type*, uint32_t>> WalkPath(const Type* t, uint32_t
 ProgramInstance::ProgramInstance(std::shared_ptr<const CompiledProgram> program)
     : program_(std::move(program)) {
   memory_.assign((program_->mem_size + 7) / 8 + 1, 0);
-  std::memcpy(memory_.data(), program_->image.data(), program_->image.size());
+  if (!program_->image.empty()) {
+    std::memcpy(memory_.data(), program_->image.data(), program_->image.size());
+  }
 }
 
 ProgramInstance::~ProgramInstance() = default;
@@ -558,7 +560,9 @@ bool ProgramInstance::Execute(const st::Type* block, uint32_t off, int64_t initi
 
 void ProgramInstance::Restart() {
   std::vector<uint64_t> old = memory_;
-  std::memcpy(memory_.data(), program_->image.data(), program_->image.size());
+  if (!program_->image.empty()) {
+    std::memcpy(memory_.data(), program_->image.data(), program_->image.size());
+  }
   const uint8_t* src = reinterpret_cast<const uint8_t*>(old.data());
   uint8_t* dst = reinterpret_cast<uint8_t*>(memory_.data());
   for (const auto& [off, size] : program_->retain_ranges) std::memcpy(dst + off, src + off, size);
