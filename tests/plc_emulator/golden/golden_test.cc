@@ -36,6 +36,14 @@ std::string ReadAll(const fs::path& p) {
 
 // ---- minimal JSON (objects, arrays, strings, numbers, true/false/null) ----
 struct Json {
+  // Defaulted after the class: clang with libstdc++ refuses the implicit special members of a
+  // type holding vector<pair<string, Json>> (as config/loader/json_reader.h says).
+  Json();
+  Json(const Json&);
+  Json(Json&&) noexcept;
+  Json& operator=(const Json&);
+  Json& operator=(Json&&) noexcept;
+  ~Json();
   enum Kind { kNull, kBool, kNum, kStr, kArr, kObj } kind = kNull;
   bool b = false;
   double num = 0;
@@ -44,6 +52,12 @@ struct Json {
   std::vector<Json> arr;
   std::vector<std::pair<std::string, Json>> obj;
 };
+Json::Json() = default;
+Json::Json(const Json&) = default;
+Json::Json(Json&&) noexcept = default;
+Json& Json::operator=(const Json&) = default;
+Json& Json::operator=(Json&&) noexcept = default;
+Json::~Json() = default;
 
 class JsonParser {
  public:
