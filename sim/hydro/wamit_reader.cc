@@ -34,6 +34,12 @@ WamitText ReadText(const std::string& path) {
   return {path, std::move(ss).str()};
 }
 
+[[noreturn]] void Bad(const Lines& f, size_t i, const std::string& msg) {
+  throw std::runtime_error(fmt::format("{}:{}: {}", f.path, i + 1, msg));
+}
+
+// The numbers a line starts with (a word that is not a number ends them: a trailing comment).
+// WAMIT writes finite numbers only: "nan", "inf" (which strtod reads) are refused with the line.
 std::vector<double> Numbers(const Lines& f, size_t line_index) {
   std::istringstream ss(f.text[line_index]);
   std::vector<double> v;
@@ -42,13 +48,18 @@ std::vector<double> Numbers(const Lines& f, size_t line_index) {
     char* end = nullptr;
     const double x = std::strtod(tok.c_str(), &end);
     if (end == tok.c_str()) break;  // trailing comment
+    if (!std::isfinite(x)) Bad(f, line_index, fmt::format("'{}' is not a finite number", tok));
     v.push_back(x);
   }
   return v;
 }
 
-[[noreturn]] void Bad(const Lines& f, size_t i, const std::string& msg) {
-  throw std::runtime_error(fmt::format("{}:{}: {}", f.path, i + 1, msg));
+// A mode index I or J (1..6, an integer), as the 0-based index of a 6x6 matrix or 6-vector.
+int Mode(const Lines& f, size_t line_index, double x, const char* format) {
+  if (!(x >= 1 && x <= 6) || x != std::floor(x)) {
+    Bad(f, line_index, fmt::format("expected '{}' with a mode 1..6, got {}", format, x));
+  }
+  return static_cast<int>(x) - 1;
 }
 
 // Exponent k of L for a 6x6 coefficient (A, B use 3/4/5; C uses 2/3/4 = one less).
@@ -103,6 +114,7 @@ HydroDatabase ParseWamit(const WamitFiles& files, double water_density_kg_m3) {
   const auto ug = Numbers(gdf, 1);
   const auto sym = Numbers(gdf, 2);
   if (ug.size() < 2 || sym.size() < 2) Bad(gdf, 1, "expected 'ULEN GRAV' and 'ISX ISY'");
+  if (!(ug[0] > 0) || !(ug[1] > 0)) Bad(gdf, 1, "ULEN and GRAV must be positive");
   const double L = ug[0];
   db.gravity_mps2 = ug[1];
   const bool sym_y = sym[1] != 0;
@@ -141,9 +153,8 @@ HydroDatabase ParseWamit(const WamitFiles& files, double water_density_kg_m3) {
   for (size_t i = 0; i < hst.text.size(); ++i) {
     const auto v = Numbers(hst, i);
     if (v.empty()) continue;
-    if (v.size() < 3 || v[0] < 1 || v[0] > 6 || v[1] < 1 || v[1] > 6)
-      Bad(hst, i, "expected 'I J C'");
-    const int a = static_cast<int>(v[0]) - 1, b = static_cast<int>(v[1]) - 1;
+    if (v.size() < 3) Bad(hst, i, "expected 'I J C'");
+    const int a = Mode(hst, i, v[0], "I J C"), b = Mode(hst, i, v[1], "I J C");
     c_full(a, b) = v[2] * rho * g * std::pow(L, LenExp(a, b) - 1);
   }
   db.c_waterplane =
@@ -155,10 +166,9 @@ HydroDatabase ParseWamit(const WamitFiles& files, double water_density_kg_m3) {
   for (size_t i = 0; i < f1.text.size(); ++i) {
     const auto v = Numbers(f1, i);
     if (v.empty()) continue;
-    if (v.size() < 4 || v[1] < 1 || v[1] > 6 || v[2] < 1 || v[2] > 6)
-      Bad(f1, i, "expected 'PER I J A [B]'");
+    if (v.size() < 4) Bad(f1, i, "expected 'PER I J A [B]'");
     const double w = ParsePeriodToOmega(v[0]);
-    const int a = static_cast<int>(v[1]) - 1, b = static_cast<int>(v[2]) - 1;
+    const int a = Mode(f1, i, v[1], "PER I J A [B]"), b = Mode(f1, i, v[2], "PER I J A [B]");
     const double scale = rho * std::pow(L, LenExp(a, b));
     if (w == 0.0) {
       db.a_zero(a, b) = v[3] * scale;
@@ -185,10 +195,9 @@ HydroDatabase ParseWamit(const WamitFiles& files, double water_density_kg_m3) {
   for (size_t i = 0; i < f3.text.size(); ++i) {
     const auto v = Numbers(f3, i);
     if (v.empty()) continue;
-    if (v.size() < 7 || v[2] < 1 || v[2] > 6 || v[0] <= 0)
-      Bad(f3, i, "expected 'PER BETA I Mod Pha Re Im'");
+    if (v.size() < 7 || v[0] <= 0) Bad(f3, i, "expected 'PER BETA I Mod Pha Re Im'");
     const double w = 2.0 * kPi / v[0];
-    const int m = static_cast<int>(v[2]) - 1;
+    const int m = Mode(f3, i, v[2], "PER BETA I Mod Pha Re Im");
     const double scale = rho * g * std::pow(L, m < 3 ? 2 : 3);
     auto& x = exc[v[1]].try_emplace(w, Vector6cd::Zero()).first->second;
     x(m) = std::complex<double>(v[5], v[6]) * scale;
@@ -238,8 +247,8 @@ WamitRaoTable ParseWamitRao(const WamitText& file, double ulen_m) {
   for (size_t i = 0; i < f.text.size(); ++i) {
     const auto v = Numbers(f, i);
     if (v.empty()) continue;
-    if (v.size() < 7 || v[2] < 1 || v[2] > 6) Bad(f, i, "expected 'PER BETA I Mod Pha Re Im'");
-    const int m = static_cast<int>(v[2]) - 1;
+    if (v.size() < 7) Bad(f, i, "expected 'PER BETA I Mod Pha Re Im'");
+    const int m = Mode(f, i, v[2], "PER BETA I Mod Pha Re Im");
     auto& x = t.values.try_emplace({v[0], v[1]}, Vector6cd::Zero()).first->second;
     x(m) = std::complex<double>(v[5], v[6]) / (m < 3 ? 1.0 : ulen_m);
   }
