@@ -28,8 +28,10 @@ class CountingListener : public hils::gateway::WriteListener {
   size_t writes_ = 0;
 };
 
-const RegisterImage& Image(int which) {
-  static const auto* images = [] {
+// One image per map for the whole run: a fresh copy per input (2.4 MB of tables) cut the rate to
+// ~45 inputs/s. Writes persist from input to input, as from request to request in the gateway.
+RegisterImage& Image(int which) {
+  static auto* images = [] {
     auto* v = new std::vector<std::unique_ptr<RegisterImage>>;
     for (const char* f : {"/config/register_map.yaml", "/config/maps/conformance.yaml"}) {
       v->push_back(std::make_unique<RegisterImage>(
@@ -48,7 +50,7 @@ void Check(bool ok) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
-  RegisterImage image = Image(data[0]);  // a fresh copy: each input starts from the same state
+  RegisterImage& image = Image(data[0]);
   CountingListener listener;
   std::span<const uint8_t> stream(data + 1, size - 1);
   uint8_t resp[hils::gateway::kMaxPduSize];

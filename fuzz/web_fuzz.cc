@@ -63,8 +63,10 @@ const fs::path& Folder() {
   return dir;
 }
 
-const RegisterImage& Image() {
-  static const RegisterImage image(
+// One image for the whole run (a copy per input costs 2.4 MB of tables): writes persist, as
+// from message to message in the gateway.
+RegisterImage& Image() {
+  static RegisterImage image(
       hils::gateway::LoadGatewayMap(std::string(HILS_SOURCE_DIR) + "/config/register_map.yaml"));
   return image;
 }
@@ -76,7 +78,7 @@ void Check(bool ok) {
 // The control messages after an upgrade: NUL-separated texts.
 void Messages(std::string_view rest, bool same_origin, bool control) {
   static const std::vector<int> controls = hils::gateway::OperatorControls(Image().map());
-  RegisterImage image = Image();
+  RegisterImage& image = Image();
   while (!rest.empty()) {
     const size_t cut = rest.find('\0');
     const std::string_view text = rest.substr(0, cut);
@@ -121,15 +123,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       const size_t n =
           parser.put(boost::asio::buffer(stream.data() + used, stream.size() - used), ec);
       used += n;
-      if (ec == http::error::need_more) {
-        ec = {};
-        if (n == 0) {  // all the bytes there are: the client has closed
-          parser.put_eof(ec);
-          break;
-        }
-        continue;
-      }
+      if (ec == http::error::need_more) ec = {};
       if (ec) break;
+      if (n == 0) {  // every byte there is was given (an empty buffer may not say need_more)
+        parser.put_eof(ec);  // the client has closed
+        break;
+      }
     }
     if (ec || !parser.is_done()) return 0;  // 400 / 413 / 431 and the connection closes
     stream.remove_prefix(used);
