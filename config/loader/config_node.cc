@@ -476,10 +476,15 @@ std::vector<Node> Node::List(const std::string& key) const {
 
 void Node::Finish() const { Finish(std::string()); }
 
+// A key that is itself a list or a mapping (`{[a, b]: 1}`, `? {a: 1}`) names nothing a reader asks
+// for: refused as such (as<std::string>() threw YAML::TypedBadConversion past every caller).
+constexpr const char* kNonScalarKey = "a key must be a name, not a list or a mapping";
+
 void Node::Finish(const std::string& hint) const {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {
-    const std::string key = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) FailAt(kv.first, "?", kNonScalarKey);
+    const std::string key = kv.first.Scalar();
     if (!used_->count(key))
       FailAt(kv.first, key, hint.empty() ? "unknown key" : "unknown key: " + hint);
   }
@@ -488,7 +493,13 @@ void Node::Finish(const std::string& hint) const {
 void Node::Finish(std::vector<std::string>* errors, bool* ok) const {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {
-    const std::string key = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) {
+      errors->push_back(fmt::format("{}:{}: {}: {}", FileOfNode(kv.first), LineOf(kv.first),
+                                    KeyPath("?"), kNonScalarKey));
+      *ok = false;
+      continue;
+    }
+    const std::string key = kv.first.Scalar();
     if (used_->count(key)) continue;
     errors->push_back(fmt::format("{}:{}: {}: unknown key", FileOfNode(kv.first), LineOf(kv.first),
                                   KeyPath(key)));

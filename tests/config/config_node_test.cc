@@ -45,6 +45,21 @@ TEST(ConfigNodeTest, OutOfRangeAndMissingAndUnknown) {
   EXPECT_EQ(ErrorOf([&] { b.Finish(); }), "f.yaml:4: b.typo: unknown key");
 }
 
+// A list or mapping as a key (regmap_fuzz found it: `{[a, b]}` in a map entry) is a ConfigError
+// from both Finish overloads, not a YAML::TypedBadConversion thrown past the loader.
+TEST(ConfigNodeTest, AListAsAKeyIsAConfigError) {
+  Node n = Node::LoadString("a: 1\nb: {x: 1, [p, q]: 2}\n", "f.yaml");
+  Node b = n.Child("b");
+  b.Number("x", 0, 2);
+  EXPECT_THAT(ErrorOf([&] { b.Finish(); }), HasSubstr("f.yaml:2: b.?: a key must be a name"));
+  std::vector<std::string> errors;
+  bool ok = true;
+  b.Finish(&errors, &ok);
+  EXPECT_FALSE(ok);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_THAT(errors[0], HasSubstr("a key must be a name"));
+}
+
 TEST(ConfigNodeTest, AKeyGivenTwiceIsRefusedWithBothLines) {
   // YAML's parser would keep one of them silently, and the other would never be checked.
   EXPECT_EQ(ErrorOf([] {
