@@ -44,21 +44,24 @@ run_one() {
   local dict=()
   [[ -f fuzz/$t.dict ]] && dict=(-dict=fuzz/$t.dict)
   [[ -d fuzz/corpus/$t ]] || { echo "fuzz: $t: no seed corpus fuzz/corpus/$t" >"$log"; return 1; }
+  local t0=$SECONDS rc=0
   "$bin" "$work" "fuzz/corpus/$t" "${dict[@]}" -max_total_time="$seconds" -timeout=10 \
-    -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$art" >"$log" 2>&1
+    -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$art" >"$log" 2>&1 || rc=$?
+  echo $((SECONDS - t0)) >"$B/fuzz/$t.seconds"  # wall time: shorter than S after a finding
+  return "$rc"
 }
 
 summary() {
   local t=$1 rc=$2 log=$B/fuzz/$1.log
   local execs time rate cov ft corpus findings=0
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
-  time=$(sed -n 's/.* time: \([0-9]*\)s.*/\1/p;s/^#[0-9]*.*DONE .*//p' "$log" | tail -1)
+  time=$(cat "$B/fuzz/$t.seconds" 2>/dev/null)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)
   ft=$(grep -o 'ft: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)
   corpus=$(find "$B/fuzz/corpus/$t" -type f | wc -l)
   if ((rc != 0)); then findings=1; fi
-  echo "fuzz: $t: ${execs:-?} execs in ${seconds} s (${rate:-?}/s), cov ${cov:-?}, ft ${ft:-?}, corpus $corpus inputs, findings $findings"
+  echo "fuzz: $t: ${execs:-?} execs in ${time:-?} s (${rate:-?}/s), cov ${cov:-?}, ft ${ft:-?}, corpus $corpus inputs, findings $findings"
   if ((findings)); then
     grep -m3 -E 'ERROR: |runtime error:|SUMMARY: ' "$log" | sed 's/^/    /'
     local a
