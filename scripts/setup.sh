@@ -10,7 +10,11 @@ PACKAGES=(
   libspdlog-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-pymodbus python3-yaml python3-openpyxl mbpoll
   chromium
+  clang libclang-rt-14-dev llvm
 )
+# clang, its sanitizer and libFuzzer runtimes (libclang-rt-14-dev) and llvm-symbolizer (llvm) are
+# for the sanitizer build, build-san/ (scripts/sanitize_build.sh, scripts/fuzz.sh), which
+# scripts/test.sh runs after the normal suite.
 # A private single-node Slurm for `hils sweep --engine slurm` (scripts/slurm_local.sh): the
 # daemons, the clients and munge, without their recommends (some 30 plugin packages: HDF5,
 # InfluxDB, IPMI, ROCm... none of which a local test cluster uses).

@@ -9,11 +9,10 @@
 
 namespace hils::sim {
 
-Scenario LoadScenario(const std::string& path, ScenarioText* text) {
-  return LoadScenario(config::Node::LoadFile(path), path, text);
-}
+namespace {
 
-Scenario LoadScenario(const config::Node& root, const std::string& path, ScenarioText* text) {
+// Every entry point: `root` is the scenario's mapping (its `base:` chain merged), `path` its file.
+Scenario LoadScenarioFrom(const config::Node& root, const std::string& path, ScenarioText* text) {
   Scenario s;
   s.file = path;
   s.name = root.String("name", std::filesystem::path(path).stem().string());
@@ -87,6 +86,20 @@ Scenario LoadScenario(const config::Node& root, const std::string& path, Scenari
     text->resolved = root.ResolvedYaml();
   }
   return s;
+}
+
+}  // namespace
+
+Scenario LoadScenario(const std::string& path, ScenarioText* text) {
+  return LoadScenarioFrom(config::Node::LoadFile(path), path, text);
+}
+
+Scenario LoadScenario(const config::Node& root, const std::string& path, ScenarioText* text) {
+  return LoadScenarioFrom(root, path, text);
+}
+
+Scenario LoadScenarioString(const std::string& yaml, const std::string& name, ScenarioText* text) {
+  return LoadScenarioFrom(config::Node::LoadString(yaml, name), name, text);
 }
 
 std::map<std::string, std::string> InstrumentMetadata(const Scenario& sc) {

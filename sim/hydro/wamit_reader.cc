@@ -18,15 +18,28 @@ struct Lines {
   std::vector<std::string> text;
 };
 
-Lines ReadLines(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(fmt::format("{}: cannot open file", path));
-  Lines l{path, {}};
+Lines SplitLines(const WamitText& file) {
+  std::istringstream in(file.text);
+  Lines l{file.name, {}};
   std::string s;
   while (std::getline(in, s)) l.text.push_back(s);
   return l;
 }
 
+WamitText ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(fmt::format("{}: cannot open file", path));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return {path, std::move(ss).str()};
+}
+
+[[noreturn]] void Bad(const Lines& f, size_t i, const std::string& msg) {
+  throw std::runtime_error(fmt::format("{}:{}: {}", f.path, i + 1, msg));
+}
+
+// The numbers a line starts with (a word that is not a number ends them: a trailing comment).
+// WAMIT writes finite numbers only: "nan", "inf" (which strtod reads) are refused with the line.
 std::vector<double> Numbers(const Lines& f, size_t line_index) {
   std::istringstream ss(f.text[line_index]);
   std::vector<double> v;
@@ -35,13 +48,18 @@ std::vector<double> Numbers(const Lines& f, size_t line_index) {
     char* end = nullptr;
     const double x = std::strtod(tok.c_str(), &end);
     if (end == tok.c_str()) break;  // trailing comment
+    if (!std::isfinite(x)) Bad(f, line_index, fmt::format("'{}' is not a finite number", tok));
     v.push_back(x);
   }
   return v;
 }
 
-[[noreturn]] void Bad(const Lines& f, size_t i, const std::string& msg) {
-  throw std::runtime_error(fmt::format("{}:{}: {}", f.path, i + 1, msg));
+// A mode index I or J (1..6, an integer), as the 0-based index of a 6x6 matrix or 6-vector.
+int Mode(const Lines& f, size_t line_index, double x, const char* format) {
+  if (!(x >= 1 && x <= 6) || x != std::floor(x)) {
+    Bad(f, line_index, fmt::format("expected '{}' with a mode 1..6, got {}", format, x));
+  }
+  return static_cast<int>(x) - 1;
 }
 
 // Exponent k of L for a 6x6 coefficient (A, B use 3/4/5; C uses 2/3/4 = one less).
@@ -73,30 +91,44 @@ double AfterKey(const Lines& f, const std::string& key, int which) {
 }  // namespace
 
 HydroDatabase LoadWamit(const std::string& base, double water_density_kg_m3) {
-  HydroDatabase db;
+  WamitFiles files;
+  files.gdf = ReadText(base + ".gdf");
+  files.out = ReadText(base + ".out");
+  files.frc = ReadText(base + ".frc");
+  files.hst = ReadText(base + ".hst");
+  files.f1 = ReadText(base + ".1");
+  files.f3 = ReadText(base + ".3");
+  HydroDatabase db = ParseWamit(files, water_density_kg_m3);
   db.source = "wamit:" + base;
+  return db;
+}
+
+HydroDatabase ParseWamit(const WamitFiles& files, double water_density_kg_m3) {
+  HydroDatabase db;
+  db.source = "wamit:" + files.gdf.name;
   db.water_density_kg_m3 = water_density_kg_m3;
 
   // .gdf: ULEN GRAV on line 2, ISX ISY on line 3.
-  const Lines gdf = ReadLines(base + ".gdf");
+  const Lines gdf = SplitLines(files.gdf);
   if (gdf.text.size() < 3) Bad(gdf, 0, "too short for a WAMIT GDF header");
   const auto ug = Numbers(gdf, 1);
   const auto sym = Numbers(gdf, 2);
   if (ug.size() < 2 || sym.size() < 2) Bad(gdf, 1, "expected 'ULEN GRAV' and 'ISX ISY'");
+  if (!(ug[0] > 0) || !(ug[1] > 0)) Bad(gdf, 1, "ULEN and GRAV must be positive");
   const double L = ug[0];
   db.gravity_mps2 = ug[1];
   const bool sym_y = sym[1] != 0;
   const double rho = water_density_kg_m3, g = db.gravity_mps2;
 
   // .out: volume and centre of buoyancy.
-  const Lines out = ReadLines(base + ".out");
+  const Lines out = SplitLines(files.out);
   db.volume_m3 = AfterKey(out, "Volumes (VOLX,VOLY,VOLZ)", 2);
   db.p_OB = {AfterKey(out, "Center of Buoyancy (Xb,Yb,Zb)", 0),
              AfterKey(out, "Center of Buoyancy (Xb,Yb,Zb)", 1),
              AfterKey(out, "Center of Buoyancy (Xb,Yb,Zb)", 2)};
 
   // .frc alternative form 1: header, IOPTN, VCG, XPRDCT (3 lines).
-  const Lines frc = ReadLines(base + ".frc");
+  const Lines frc = SplitLines(files.frc);
   if (frc.text.size() < 6) Bad(frc, 0, "too short for a WAMIT FRC (alternative form 1)");
   const auto vcg = Numbers(frc, 2);
   if (vcg.size() != 1) Bad(frc, 2, "expected VCG (alternative form 1 only is supported)");
@@ -116,29 +148,27 @@ HydroDatabase LoadWamit(const std::string& base, double water_density_kg_m3) {
   db.m_rb = RigidBodyMassMatrix(mass, db.p_OG, i_o + mass * s * s);
 
   // .hst -> full restoring -> waterplane part.
-  const Lines hst = ReadLines(base + ".hst");
+  const Lines hst = SplitLines(files.hst);
   Matrix6d c_full = Matrix6d::Zero();
   for (size_t i = 0; i < hst.text.size(); ++i) {
     const auto v = Numbers(hst, i);
     if (v.empty()) continue;
-    if (v.size() < 3 || v[0] < 1 || v[0] > 6 || v[1] < 1 || v[1] > 6)
-      Bad(hst, i, "expected 'I J C'");
-    const int a = static_cast<int>(v[0]) - 1, b = static_cast<int>(v[1]) - 1;
+    if (v.size() < 3) Bad(hst, i, "expected 'I J C'");
+    const int a = Mode(hst, i, v[0], "I J C"), b = Mode(hst, i, v[1], "I J C");
     c_full(a, b) = v[2] * rho * g * std::pow(L, LenExp(a, b) - 1);
   }
   db.c_waterplane =
       c_full - GravityBuoyancyRestoring(rho * g * db.volume_m3, db.p_OB, mass * g, db.p_OG);
 
   // .1: added mass and damping.
-  const Lines f1 = ReadLines(base + ".1");
+  const Lines f1 = SplitLines(files.f1);
   std::map<double, std::pair<Matrix6d, Matrix6d>> rad;  // omega -> (A, B)
   for (size_t i = 0; i < f1.text.size(); ++i) {
     const auto v = Numbers(f1, i);
     if (v.empty()) continue;
-    if (v.size() < 4 || v[1] < 1 || v[1] > 6 || v[2] < 1 || v[2] > 6)
-      Bad(f1, i, "expected 'PER I J A [B]'");
+    if (v.size() < 4) Bad(f1, i, "expected 'PER I J A [B]'");
     const double w = ParsePeriodToOmega(v[0]);
-    const int a = static_cast<int>(v[1]) - 1, b = static_cast<int>(v[2]) - 1;
+    const int a = Mode(f1, i, v[1], "PER I J A [B]"), b = Mode(f1, i, v[2], "PER I J A [B]");
     const double scale = rho * std::pow(L, LenExp(a, b));
     if (w == 0.0) {
       db.a_zero(a, b) = v[3] * scale;
@@ -160,15 +190,14 @@ HydroDatabase LoadWamit(const std::string& base, double water_density_kg_m3) {
   if (db.omega_rad_s.empty()) Bad(f1, 0, "no finite-period records");
 
   // .3: excitation.
-  const Lines f3 = ReadLines(base + ".3");
+  const Lines f3 = SplitLines(files.f3);
   std::map<double, std::map<double, Vector6cd>> exc;  // heading_deg -> omega -> X
   for (size_t i = 0; i < f3.text.size(); ++i) {
     const auto v = Numbers(f3, i);
     if (v.empty()) continue;
-    if (v.size() < 7 || v[2] < 1 || v[2] > 6 || v[0] <= 0)
-      Bad(f3, i, "expected 'PER BETA I Mod Pha Re Im'");
+    if (v.size() < 7 || v[0] <= 0) Bad(f3, i, "expected 'PER BETA I Mod Pha Re Im'");
     const double w = 2.0 * kPi / v[0];
-    const int m = static_cast<int>(v[2]) - 1;
+    const int m = Mode(f3, i, v[2], "PER BETA I Mod Pha Re Im");
     const double scale = rho * g * std::pow(L, m < 3 ? 2 : 3);
     auto& x = exc[v[1]].try_emplace(w, Vector6cd::Zero()).first->second;
     x(m) = std::complex<double>(v[5], v[6]) * scale;
@@ -209,13 +238,17 @@ HydroDatabase LoadWamit(const std::string& base, double water_density_kg_m3) {
 }
 
 WamitRaoTable LoadWamitRao(const std::string& path, double ulen_m) {
-  const Lines f = ReadLines(path);
+  return ParseWamitRao(ReadText(path), ulen_m);
+}
+
+WamitRaoTable ParseWamitRao(const WamitText& file, double ulen_m) {
+  const Lines f = SplitLines(file);
   WamitRaoTable t;
   for (size_t i = 0; i < f.text.size(); ++i) {
     const auto v = Numbers(f, i);
     if (v.empty()) continue;
-    if (v.size() < 7 || v[2] < 1 || v[2] > 6) Bad(f, i, "expected 'PER BETA I Mod Pha Re Im'");
-    const int m = static_cast<int>(v[2]) - 1;
+    if (v.size() < 7) Bad(f, i, "expected 'PER BETA I Mod Pha Re Im'");
+    const int m = Mode(f, i, v[2], "PER BETA I Mod Pha Re Im");
     auto& x = t.values.try_emplace({v[0], v[1]}, Vector6cd::Zero()).first->second;
     x(m) = std::complex<double>(v[5], v[6]) / (m < 3 ? 1.0 : ulen_m);
   }
