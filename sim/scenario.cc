@@ -75,9 +75,9 @@ Scenario LoadScenario(const config::Node& root, const std::string& path, Scenari
   s.controller = control::LoadAhcControllerParams(root.Child("controller"));
   s.faults = LoadFaults(root);
   if (s.evaluation_start_s >= s.duration_s && s.duration_s > 0) {
-    root.Fail("evaluation", fmt::format("start_s ({:g} s) must be before duration_s ({:g} s, {})",
-                                        s.evaluation_start_s, s.duration_s,
-                                        root.FileOf("duration_s")));
+    root.Fail("evaluation",
+              fmt::format("start_s ({:g} s) must be before duration_s ({:g} s, {})",
+                          s.evaluation_start_s, s.duration_s, root.FileOf("duration_s")));
   }
   root.Finish();
   s.code_defaults = root.fallbacks();

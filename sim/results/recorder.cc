@@ -124,10 +124,11 @@ void WriteSummaryJson(const std::string& dir, const RunSummary& summary) {
   o << "  \"velocity_error_rms_whole_mps\": " << JsonNumber(summary.velocity_error_whole_mps.rms())
     << ",\n";
   o << "  \"whole_record_samples\": " << summary.depth_error_whole_m.count() << ",\n";
-  // Rope over the evaluation window, and the first numeric fault (null: none).
+  // Rope over the evaluation window; the first numeric fault's time, when there was one.
   o << "  \"rope_tension_peak_kN\": " << JsonNumber(summary.rope.tension_peak_kN()) << ",\n";
-  o << "  \"rope_slack_events\": " << summary.rope.slack_events() << ",\n";
-  o << "  \"numeric_fault_t_s\": " << JsonNumber(summary.numeric_fault_t_s);
+  o << "  \"rope_slack_events\": " << summary.rope.slack_events();
+  if (std::isfinite(summary.numeric_fault_t_s))
+    o << ",\n  \"numeric_fault_t_s\": " << JsonNumber(summary.numeric_fault_t_s);
   for (const auto& [k, v] : summary.extra) {
     o << ",\n  " << config::JsonQuote(k) << ": " << JsonNumber(v);
   }
