@@ -202,7 +202,8 @@ void AddSweepCommand(CLI::App& app) {
   cmd->add_option("--engine", a->engine, "local | slurm")->check(CLI::IsMember({"local", "slurm"}));
   cmd->add_option("--partition", a->partition, "slurm: the partition");
   cmd->add_flag("--resume", a->resume, "rerun only the missing and failed cases of DIR's plan");
-  cmd->add_option("--kpi", a->kpi, "the heat maps' KPI (default depth_error_peak_m)");
+  cmd->add_option("--kpi", a->kpi, "the heat maps' KPI (default depth_error_peak_m)")
+      ->check(CLI::IsMember(sweep::KpiKeys()));
   cmd->require_subcommand(0, 1);
 
   auto* status = cmd->add_subcommand("status", "counts done/failed/running/missing; the failures");
@@ -211,9 +212,11 @@ void AddSweepCommand(CLI::App& app) {
 
   auto* report = cmd->add_subcommand("report", "writes DIR/sweep.csv and DIR/operability.html");
   report->add_option("dir", a->dir, "sweep folder")->required();
-  report->add_option("--kpi", a->kpi,
-                     "the heat maps' KPI: depth_error_peak_m (default), depth_error_rms_m, "
-                     "velocity_error_peak_mps, rope_tension_peak_kN, rope_slack_events");
+  report
+      ->add_option("--kpi", a->kpi,
+                   "the heat maps' KPI: depth_error_peak_m (default), depth_error_rms_m, "
+                   "velocity_error_peak_mps, rope_tension_peak_kN, rope_slack_events")
+      ->check(CLI::IsMember(sweep::KpiKeys()));
   report->callback([a] { ExitCode() = Report(a->dir, a->kpi); });
 
   auto* exec = cmd->add_subcommand(

@@ -207,7 +207,12 @@ TEST(SweepCliTest, UsageErrors) {
   EXPECT_EQ(st.exit_code, 1);
   EXPECT_THAT(st.out, HasSubstr("is not a sweep folder"));
   const auto kpi = testing::Hils("sweep report " + d + "/none --kpi nope");
-  EXPECT_NE(kpi.exit_code, 0);
+  EXPECT_EQ(kpi.exit_code, 2);
+  // A bad --kpi is refused before anything runs.
+  const auto run_kpi = testing::Hils("sweep " + d + "/spec.yaml --out " + d + "/k --kpi nope");
+  EXPECT_EQ(run_kpi.exit_code, 2);
+  EXPECT_THAT(run_kpi.out, HasSubstr("--kpi"));
+  EXPECT_FALSE(fs::exists(d + "/k"));
 }
 
 TEST(SweepCliTest, InterruptLeavesNothingDoneThatDidNotFinish) {
