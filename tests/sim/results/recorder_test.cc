@@ -142,6 +142,43 @@ TEST(RecorderTest, NothingEvaluatedIsNotEvaluatedNeverZero) {
   EXPECT_NEAR(sum.depth_error_m.peak(), 197.2, 1e-12);  // reference depth 0 in this frame
 }
 
+// The rope KPIs against a hand-made tension record: the window's peak in kN, and each entry into
+// slack (T <= 0) counted once however long the rope stays slack; the first numeric fault's time.
+TEST(RecorderTest, RopeTensionPeakAndSlackEntriesOverTheWindow) {
+  RunSummary sum;
+  sum.evaluation_start_s = 1.0;
+  SignalFrame f{};
+  // t:     0.5   1.0  1.1  1.2  1.3  1.4  1.5  1.6
+  // T, kN: 9000  1500 0    0    1600 -0   2500 1400   (the 9,000 is before the window)
+  const double t_s[] = {0.5, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6};
+  const double t_kN[] = {9000, 1500, 0, 0, 1600, -0.0, 2500, 1400};
+  for (int i = 0; i < 8; ++i) {
+    At(f, Signal::kSimTime) = t_s[i];
+    At(f, Signal::kRopeTension) = t_kN[i] * 1e3;
+    At(f, Signal::kPlantStatus) = t_s[i] >= 1.5 ? double{kStatusNumericFault} : 0.0;
+    AddKpiSample(&sum, f);
+  }
+  EXPECT_DOUBLE_EQ(sum.rope.tension_peak_kN(), 2500.0);
+  EXPECT_EQ(sum.rope.slack_events(), 2);
+  EXPECT_DOUBLE_EQ(sum.numeric_fault_t_s, 1.5);
+  const std::string dir = testing::TempDir() + "/recorder_rope";
+  WriteSummaryJson(dir, sum);
+  const std::string js = Slurp(dir + "/summary.json");
+  EXPECT_NE(js.find("\"rope_tension_peak_kN\": 2500,"), std::string::npos) << js;
+  EXPECT_NE(js.find("\"rope_slack_events\": 2"), std::string::npos) << js;
+  EXPECT_NE(js.find("\"numeric_fault_t_s\": 1.5"), std::string::npos) << js;
+  // No sample in the window: not evaluated (null), no slack; no fault, no key.
+  RunSummary none;
+  none.evaluation_start_s = 100.0;
+  At(f, Signal::kPlantStatus) = 0;
+  AddKpiSample(&none, f);
+  EXPECT_TRUE(std::isnan(none.rope.tension_peak_kN()));
+  WriteSummaryJson(dir, none);
+  const std::string js0 = Slurp(dir + "/summary.json");
+  EXPECT_NE(js0.find("\"rope_tension_peak_kN\": null"), std::string::npos) << js0;
+  EXPECT_EQ(js0.find("numeric_fault_t_s"), std::string::npos) << js0;
+}
+
 // Both windows of the one accumulator against closed forms. 200 s at 1 ms (AddKpiSample sees
 // t = k dt, k = 1..200000, as after each plant step), evaluation from 100 s. Depth error: a
 // sinusoid of period 10 s whose amplitude is A1 = 0.3 m before 100 s (a start transient) and
