@@ -52,7 +52,8 @@ TEST(WamitReader, NonFiniteOrFractionalModeIndexIsRefusedWithItsLine) {
     f.f1.text = one;
     EXPECT_THAT(Error(f), testing::HasSubstr("f.1:1:")) << one;
   }
-  for (const char* three : {"10.0 0.0 nan 1 0 1 0\n", "nan 0.0 3 1 0 1 0\n", "10.0 nan 3 1 0 1 0\n"}) {
+  for (const char* three :
+       {"10.0 0.0 nan 1 0 1 0\n", "nan 0.0 3 1 0 1 0\n", "10.0 nan 3 1 0 1 0\n"}) {
     WamitFiles f = Minimal();
     f.f3.text = three;
     EXPECT_THAT(Error(f), testing::HasSubstr("f.3:1:")) << three;
