@@ -26,7 +26,7 @@ using ::testing::HasSubstr;
 using SteadyClock = std::chrono::steady_clock;
 
 constexpr int kManifoldDepthReg = 2, kPlantStatusReg = 28, kValveAppliedReg = 30;
-constexpr int kValveCmdReg = 10, kHeartbeatReg = 12, kStepReg = 15;
+constexpr int kValveCmdReg = 10, kStepReg = 15;
 
 std::string Slurp(const std::filesystem::path& p) {
   std::ifstream f(p);
