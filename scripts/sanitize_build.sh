@@ -6,8 +6,10 @@
 #   scripts/sanitize_build.sh tests   the libraries and the tests of HILS_SAN_TEST_DIRS
 #   scripts/sanitize_build.sh         both
 # The tests built are the C++ unit tests of the parts (HILS_SAN_TEST_DIRS, default
-# "modbus config gateway plc_emulator sim"): every parser, the register image, the Modbus server,
-# the ST compiler and engine, the plant models. Left out: integration/, runner/ and apps/
+# "modbus config gateway plc_emulator"): every parser but sim's, the register image, the Modbus
+# server, the ST compiler and engine. sim's tests are left out of the default (each runs 25-80 s
+# under ASan, which would double CI; their numerics take no outside input, and sim's two parsers,
+# scenario and WAMIT, are fuzz targets); HILS_SAN_TEST_DIRS="... sim" adds them. Left out: integration/, runner/ and apps/
 # (closed-loop runs of minutes of plant time, 3-10x slower under ASan, which would double CI;
 # the code they run is the units' code), web/ (node and chromium, no C++ of ours), scripts/,
 # and the style check (run by the normal build).
@@ -17,7 +19,7 @@ what=${1:-all}
 B=build-san
 JOBS=${HILS_JOBS:-$(nproc)}
 ((JOBS > 2)) && JOBS=2  # a shared 2-core machine: never more than two compilers
-dirs=${HILS_SAN_TEST_DIRS:-modbus config gateway plc_emulator sim}
+dirs=${HILS_SAN_TEST_DIRS:-modbus config gateway plc_emulator}
 launcher=()
 if command -v ccache >/dev/null 2>&1; then
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)

@@ -53,7 +53,10 @@ if [[ ${HILS_SANITIZE:-1} != 0 ]]; then
     export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
     [[ -f fuzz/lsan.supp ]] && export LSAN_OPTIONS=suppressions=$PWD/fuzz/lsan.supp
     slog=$(mktemp)
-    (cd build-san && ctest --output-on-failure -j2 --timeout 900 2>&1) | tee "$slog"
+    # Wall-clock tests are the normal build's: under ASan a plant step is 3-10x slower, so a
+    # realtime clock falls behind by design (not a finding) and their timing bounds do not hold.
+    (cd build-san && ctest --output-on-failure -j2 --timeout 900 \
+      -E 'Realtime|LoopLatency|RequestedRate' 2>&1) | tee "$slog"
     src=${PIPESTATUS[0]}
     ((src)) && rc=1
     san_total=$(sed -n 's/.*tests failed out of \([0-9]*\).*/\1/p' "$slog" | tail -1)
