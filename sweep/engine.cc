@@ -27,9 +27,13 @@ std::string HostName() {
   return name;
 }
 
-// Project files by absolute path: a case's metadata (and so its timeseries.csv) is then the same
-// whichever folder the engine runs in.
+// Project files by absolute path, from the source tree this hils was built from when it has them
+// (runner::ProjectPath looks in the working directory first): a case then runs the same program
+// and map, and records the same paths in its timeseries.csv, whichever folder the engine or a
+// Slurm task runs in, even one inside another checkout.
 std::string AbsoluteProjectPath(const std::string& path) {
+  const fs::path in_tree = fs::path(HILS_SOURCE_DIR) / path;
+  if (fs::exists(in_tree)) return in_tree.lexically_normal().string();
   return fs::absolute(runner::ProjectPath(path)).lexically_normal().string();
 }
 
