@@ -89,8 +89,16 @@ std::string SlurmStatus(const std::string& dir) {
   std::string s = "slurm job " + id;
   if (!OnPath("squeue")) return s + " (squeue not on PATH)\n";
   int status = 0;
-  const std::string q = Capture("squeue -h -j " + Quote(id) + " -o \"%K %T\"", &status);
-  if (status != 0) return s + fmt::format(" (squeue exit {})\n", status);
+  const std::string q = Capture("squeue -h -j " + Quote(id) + " -o \"%K %T\" 2>&1", &status);
+  // A job that ended more than MinJobAge ago (300 s by default) is forgotten: squeue then exits
+  // 1 with "slurm_load_jobs error: Invalid job id specified".
+  if (status != 0 && q.find("Invalid job id") != std::string::npos)
+    return s + ": no task queued or running (Slurm no longer lists the job)\n";
+  if (status != 0) {
+    const size_t end = q.find_last_not_of(" \n");
+    return s + fmt::format(" (squeue exit {}{}{})\n", status, end == std::string::npos ? "" : ": ",
+                           end == std::string::npos ? "" : q.substr(0, end + 1));
+  }
   if (q.empty()) return s + ": no task queued or running\n";
   return s + ", tasks (index state):\n" + q;
 }

@@ -26,7 +26,8 @@ std::string SbatchScript(const SlurmOptions& options);
 std::string SubmitSlurm(const SlurmOptions& options);
 
 /// For `hils sweep status` of a Slurm sweep: "" when DIR/slurm/job_id is absent; else the job id
-/// and, when squeue exists, its `squeue -h -j JOBID -o "%K %T"` lines (array index, state).
+/// and, when squeue exists, its `squeue -h -j JOBID -o "%K %T"` lines (array index, state), or
+/// ": no task queued or running" when there is none (also once Slurm has forgotten the job).
 std::string SlurmStatus(const std::string& dir);
 
 }  // namespace hils::sweep
