@@ -9,7 +9,17 @@ set_tests_properties(validation_tables_script PROPERTIES SKIP_RETURN_CODE 77 TIM
 # job array and stops with nothing left. Skips where Slurm cannot start, unless CI=true.
 add_test(NAME slurm_local_script COMMAND tests/scripts/slurm_local_test.sh
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-set_tests_properties(slurm_local_script PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS slurm)
+set_tests_properties(slurm_local_script PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS slurm
+                     RESOURCE_LOCK local_slurm)
+
+# hils sweep --engine slurm on that local Slurm (issue 15): a 12-case soft-PLC sweep as a job
+# array and with the local engine, each case's timeseries.csv, scenario.yaml, plc_state.json and
+# summary.json KPIs compared byte for byte. Skips where Slurm cannot start, unless CI=true.
+# RESOURCE_LOCK: two clusters starting at once could pick the same free ports.
+add_test(NAME sweep_slurm COMMAND tests/scripts/sweep_slurm_test.sh ${CMAKE_BINARY_DIR}
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(sweep_slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1500 LABELS "slurm;sweep"
+                     RESOURCE_LOCK local_slurm)
 
 # bench/soak.sh in its CI length (issue 14): a 3-minute quiet baseline, then 3 minutes of a
 # realtime gateway + soft-PLC under two WebSocket viewers, four abusive Modbus clients, regmap
