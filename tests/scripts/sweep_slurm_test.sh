@@ -3,9 +3,9 @@
 # (scripts/slurm_local.sh), run a 12-case soft-PLC sweep as a job array, poll `hils sweep status`
 # until every case is done and the queue is empty, run the same spec with the local engine, and
 # compare every case byte for byte: timeseries.csv, scenario.yaml, plc_state.json, and summary.json
-# but for the fields that legitimately differ between two runs (wall_time_s, real_time_factor, and
-# metadata.listen, the gateway's loopback port). Also sweep.csv of both folders but for wall_s.
-# No timing is asserted; the Slurm and local walls are printed (docs/sweep.md, Slurm overhead).
+# but for the fields that legitimately differ between two runs (wall_time_s, metadata.listen: the
+# gateway's loopback port; and real_time_factor, which an offline run has). Also sweep.csv of both
+# folders but for wall_s. No timing is asserted; the walls are printed (docs/sweep.md, On Slurm).
 # A Slurm that cannot start skips (exit 77, "SKIP: ...") on a developer's machine and fails under
 # CI=true. Usage: sweep_slurm_test.sh BUILD_DIR
 set -euo pipefail
@@ -126,7 +126,8 @@ for d in "$work"/local/cases/*/; do
   diff <(grep -Ev "$volatile" "$d/summary.json") <(grep -Ev "$volatile" "$s/summary.json") ||
     fail "$id: summary.json KPIs differ between the engines"
   grep -Eq '"depth_error_peak_m": [0-9]' "$s/summary.json" || fail "$id: no depth_error_peak_m"
-  [[ $(grep -Ec "$volatile" "$s/summary.json") == 3 ]] || fail "$id: summary.json lacks a volatile field"
+  grep -Eq '^ *"wall_time_s": ' "$s/summary.json" && grep -Eq '^ *"listen": ' "$s/summary.json" ||
+    fail "$id: summary.json has no wall_time_s or metadata.listen: is this the layout compared?"
 done
 # sweep.csv but its wall_s column.
 col=$(head -1 "$work/local/sweep.csv" | tr ',' '\n' | grep -nx wall_s | cut -d: -f1)
