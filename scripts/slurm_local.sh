@@ -111,6 +111,10 @@ TaskPlugin=task/none
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
 SchedulerType=sched/backfill
+# Start the next array task as soon as one ends: with the defaults the main scheduler started
+# \`hils sweep\`'s tasks in passes 3 s apart (17.3 s for 12 tasks of 0.3 s on 2 CPUs), with
+# these 1 s apart (5.5 s); docs/sweep.md, On Slurm.
+SchedulerParameters=batch_sched_delay=0,sched_min_interval=0
 MpiDefault=none
 AccountingStorageType=accounting_storage/none
 JobAcctGatherType=jobacct_gather/none
