@@ -190,6 +190,26 @@ TEST(SweepCliTest, ASoftplcCaseRunsTheLoop) {
   EXPECT_EQ(s.metadata.at("controller"), "softplc");
   EXPECT_LT(s.numbers.at("depth_error_peak_m"), 0.10);
   EXPECT_THAT(Read(out + "/sweep.csv"), HasSubstr(",yes,done,"));
+  // Rerun as a Slurm task would, from a working directory that looks like another checkout (its
+  // own program and maps): the case runs the source tree's files, and records the same paths.
+  const std::string ts = Read(cd + "/timeseries.csv");
+  const std::string tree = d + "/tree";
+  for (const char* f : {"iec_programs/ahc_main.st", "config/register_map.yaml",
+                        "config/softplc/ahc_io.yaml"}) {
+    fs::create_directories(fs::path(tree + "/" + f).parent_path());
+    fs::copy_file(std::string(HILS_SOURCE_DIR) + "/" + f, tree + "/" + f);
+  }
+  fs::remove_all(cd);
+  const fs::path cwd = fs::current_path();
+  fs::current_path(tree);
+  const auto t = testing::Hils("sweep exec " + fs::absolute(out).string() + " --task 0 --tasks 1");
+  fs::current_path(cwd);
+  EXPECT_THAT(t.out, HasSubstr("0000 done")) << t.out;
+  EXPECT_TRUE(Read(cd + "/timeseries.csv") == ts) << "timeseries.csv differs";
+  EXPECT_EQ(sim::ReadSummaryJson(cd + "/summary.json").metadata.at("program"),
+            fs::path(std::string(HILS_SOURCE_DIR) + "/iec_programs/ahc_main.st")
+                .lexically_normal()
+                .string());
 }
 
 TEST(SweepCliTest, UsageErrors) {
