@@ -128,8 +128,9 @@ int PrintStatus(const std::string& dir) {
   if (!slurm.empty()) std::printf("%s", slurm.c_str());
   if (n[static_cast<int>(S::kRunning)] > 0 &&
       slurm.find(": no task queued or running") != std::string::npos)
-    std::printf("  no task of the job is left: a case still running was killed with its task "
-                "(unless it ended just now); --resume reruns it\n");
+    std::printf(
+        "  no task of the job is left: a case still running was killed with its task "
+        "(unless it ended just now); --resume reruns it\n");
   return 0;
 }
 

@@ -194,8 +194,8 @@ TEST(SweepCliTest, ASoftplcCaseRunsTheLoop) {
   // own program and maps): the case runs the source tree's files, and records the same paths.
   const std::string ts = Read(cd + "/timeseries.csv");
   const std::string tree = d + "/tree";
-  for (const char* f : {"iec_programs/ahc_main.st", "config/register_map.yaml",
-                        "config/softplc/ahc_io.yaml"}) {
+  for (const char* f :
+       {"iec_programs/ahc_main.st", "config/register_map.yaml", "config/softplc/ahc_io.yaml"}) {
     fs::create_directories(fs::path(tree + "/" + f).parent_path());
     fs::copy_file(std::string(HILS_SOURCE_DIR) + "/" + f, tree + "/" + f);
   }
