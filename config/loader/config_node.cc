@@ -63,9 +63,10 @@ bool FindKey(const YAML::Node& map, const std::string& key, YAML::Node* k, YAML:
 // `over` merged onto `base` (both mappings) as a new mapping: base's keys in base's order, then
 // the keys only `over` has. Mappings merge recursively, anything else in `over` replaces, and a
 // null in `over` deletes the inherited key. The key and value nodes are the files' own, so each
-// keeps its file and line; `skip` (the root's `base`) is left out.
+// keeps its file and line; `skip` (the root's `base`) is left out. `file` is a copy: the caller's
+// is often an Origin in doc->origins, which the recursion's push_back may reallocate.
 YAML::Node Merge(Document* doc, const YAML::Node& over, const YAML::Node& base,
-                 const std::string& file, int line, const std::string& skip) {
+                 const std::string file, int line, const std::string& skip) {
   YAML::Node out(YAML::NodeType::Map);
   for (const auto& kv : base) {
     const std::string key = kv.first.Scalar();
